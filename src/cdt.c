@@ -228,14 +228,30 @@ static int chain_push(struct cdt *c, int side, int *n, int z)
     return 0;
 }
 
-/* Insert a vertex where segment a->b crosses the segment edge at slot sl. */
-static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, int *out)
+/* Is p exactly on the line of the input segment being recovered?  After a
+ * crossing, the piece left runs from a rounded point, whose line misses
+ * the vertices that lie exactly on the segment by a rounding error. */
+static int on_segment_line(const double line[4], const double *p)
+{
+    return pred_orient2d(line, line + 2, p) == 0;
+}
+
+/* Insert a vertex where segment a->b crosses the segment edge at slot sl;
+ * or, if an end of that edge lies exactly on the segment's line (a
+ * T-junction reached from a rounded crossing), go through that vertex. */
+static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, const double line[4],
+                          int *out)
 {
     struct mesh *m = c->m;
     int t = slot_tri(sl), i = slot_corner(sl);
     int r = m->tv[3 * t + mesh_next(i)], l = m->tv[3 * t + mesh_prev(i)];
     const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
     const double *pr = mesh_point(m, r), *pl = mesh_point(m, l);
+    if (on_segment_line(line, pr) || on_segment_line(line, pl)) {
+        *out = on_segment_line(line, pr) ? r : l;
+        event(c, CDT_THROUGH, seg, MESH_NONE, *out);
+        return CDT_OK;
+    }
     /* Intersection parameter along r->l from the two orientations, which
      * have opposite signs because the segments properly cross. */
     double o1 = pred_orient2d(pa, pb, pr), o2 = pred_orient2d(pa, pb, pl);
@@ -300,7 +316,8 @@ static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, int *out
     return CDT_OK;
 }
 
-int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
+/* Recover a->b, a piece of the input segment on `line` (its two ends). */
+static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[4])
 {
     struct mesh *m = c->m;
     while (a != b) {
@@ -318,12 +335,12 @@ int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
             if (u != MESH_INFINITE && w != MESH_INFINITE) {
                 const double *pu = mesh_point(m, u), *pw = mesh_point(m, w);
                 double ou = pred_orient2d(pa, pb, pu), ow = pred_orient2d(pa, pb, pw);
-                if (u == b || (ou == 0 && same_direction(pa, pb, pu))) {
+                if (u == b || ((ou == 0 || on_segment_line(line, pu)) && same_direction(pa, pb, pu))) {
                     along = 3 * t + mesh_prev(corner); /* edge a-u */
                     along_v = u;
                     break;
                 }
-                if (w == b || (ow == 0 && same_direction(pa, pb, pw))) {
+                if (w == b || ((ow == 0 || on_segment_line(line, pw)) && same_direction(pa, pb, pw))) {
                     along = 3 * t + mesh_next(corner); /* edge w-a */
                     along_v = w;
                     break;
@@ -380,7 +397,7 @@ int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
                 break;
             }
             double oz = pred_orient2d(pa, pb, mesh_point(m, z));
-            if (oz == 0) {
+            if (oz == 0 || on_segment_line(line, mesh_point(m, z))) {
                 end = z;
                 event(c, CDT_THROUGH, seg, MESH_NONE, z);
                 break;
@@ -396,10 +413,10 @@ int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
             }
         }
         if (split_slot != MESH_NONE) {
-            int v, r = split_crossing(c, a, b, split_slot, seg, &v);
+            int v, r = split_crossing(c, a, b, split_slot, seg, line, &v);
             if (r != CDT_OK)
                 return r;
-            if ((r = cdt_insert_segment(c, a, v, seg)) != CDT_OK)
+            if ((r = insert_piece(c, a, v, seg, line)) != CDT_OK)
                 return r;
             a = v;
             continue;
@@ -458,6 +475,13 @@ int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
         }
     }
     return CDT_OK;
+}
+
+int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
+{
+    const double *pa = mesh_point(c->m, a), *pb = mesh_point(c->m, b);
+    const double line[4] = {pa[0], pa[1], pb[0], pb[1]};
+    return insert_piece(c, a, b, seg, line);
 }
 
 /* ---- carving and regions ------------------------------------------------ */

@@ -28,7 +28,11 @@
  * Small input angles.  A skinny triangle whose shortest edge joins two
  * points that lie on segments meeting at the same apex at less than 60
  * degrees (or the apex itself) is left alone and counted: such triangles
- * are forced by the input, and splitting them would recur forever.
+ * are forced by the input, and splitting them would recur forever.  For
+ * the same reason a vertex on one arm of a small angle does not encroach
+ * upon a subsegment of another arm of it: in a thin wedge the two arms
+ * would split each other all along it (a Steiner candidate near the arm
+ * still does, so triangles that need the split get it).
  *
  * Termination.  For theta <= 20.7 degrees the paper's proof applies.
  * Above it, a guard stops the loop when a point would be inserted 2^30
@@ -96,15 +100,17 @@ struct refine {
     int nenc, enc_cap;
     /* per internal vertex */
     unsigned char *vtype;
-    int *apex;              /* the small-angle apex a segment point belongs to */
-    int *vseg;              /* the arm (apex direction) of a small angle a
-                               created point lies on, or -1 */
+    int *on;                /* two per vertex: for a created segment point, the
+                               directions at the two ends of the initial
+                               subsegment it lies on; -1 otherwise */
     int vcap;
     /* initial corners: directions of the subsegments at each vertex */
     int nverts0;
     int *dir_start;
     double *dir;
     unsigned char *dir_class;
+    int *dir_owner;         /* the vertex a direction starts at */
+    int *dir_twin;          /* the same subsegment's direction at its other end */
     long steiner, cap;
     struct gdr_stats *stats;
     char *reported;         /* small-angle apexes already reported */
@@ -198,7 +204,7 @@ static int holds(const struct mesh *m, int t, const double *p)
 
 /* ---- vertex bookkeeping ------------------------------------------------- */
 
-static int add_vertex(struct refine *R, const double *p, int type, int apex, int seg)
+static int add_vertex(struct refine *R, const double *p, int type, int on0, int on1)
 {
     struct mesh *m = R->m;
     double x = p[0], y = p[1];
@@ -216,14 +222,10 @@ static int add_vertex(struct refine *R, const double *p, int type, int apex, int
         if (!vt)
             return -1;
         R->vtype = vt;
-        int *ap = gdr_realloc(R->apex, (size_t)cap * sizeof(int));
-        if (!ap)
+        int *on = gdr_realloc(R->on, (size_t)cap * 2 * sizeof(int));
+        if (!on)
             return -1;
-        R->apex = ap;
-        int *vs = gdr_realloc(R->vseg, (size_t)cap * sizeof(int));
-        if (!vs)
-            return -1;
-        R->vseg = vs;
+        R->on = on;
         if (R->r->vattr) {
             size_t na = (size_t)R->r->in->nattributes;
             double *va = gdr_realloc(R->r->vattr, (size_t)cap * na * sizeof(double));
@@ -234,8 +236,8 @@ static int add_vertex(struct refine *R, const double *p, int type, int apex, int
         R->vcap = cap;
     }
     R->vtype[v] = (unsigned char)type;
-    R->apex[v] = apex;
-    R->vseg[v] = seg;
+    R->on[2 * v] = on0;
+    R->on[2 * v + 1] = on1;
     return v;
 }
 
@@ -329,8 +331,10 @@ static int setup_corners(struct refine *R)
     int total = R->dir_start[n];
     R->dir = gdr_malloc_array((size_t)total + 1, 2 * sizeof(double));
     R->dir_class = gdr_calloc((size_t)total + 1, 1);
+    R->dir_owner = gdr_malloc_array((size_t)total + 1, sizeof(int));
+    R->dir_twin = gdr_malloc_array((size_t)total + 1, sizeof(int));
     int *fill = gdr_malloc_array((size_t)n + 1, sizeof(int));
-    if (!R->dir || !R->dir_class || !fill) {
+    if (!R->dir || !R->dir_class || !R->dir_owner || !R->dir_twin || !fill) {
         gdr_free(fill);
         return -1;
     }
@@ -350,6 +354,8 @@ static int setup_corners(struct refine *R)
             int ka = fill[a]++, kb = fill[b]++;
             R->dir[2 * ka] = dx / len, R->dir[2 * ka + 1] = dy / len;
             R->dir[2 * kb] = -dx / len, R->dir[2 * kb + 1] = -dy / len;
+            R->dir_owner[ka] = a, R->dir_owner[kb] = b;
+            R->dir_twin[ka] = kb, R->dir_twin[kb] = ka;
         }
     }
     gdr_free(fill);
@@ -367,18 +373,110 @@ static int setup_corners(struct refine *R)
         }
     R->vcap = n + 64;
     R->vtype = gdr_malloc_array((size_t)R->vcap, 1);
-    R->apex = gdr_malloc_array((size_t)R->vcap, sizeof(int));
-    R->vseg = gdr_malloc_array((size_t)R->vcap, sizeof(int));
-    if (!R->vtype || !R->apex || !R->vseg)
+    R->on = gdr_malloc_array((size_t)R->vcap, 2 * sizeof(int));
+    if (!R->vtype || !R->on)
         return -1;
     for (int v = 0; v < n; v++) {
         R->vtype[v] = VT_INPUT;
-        R->apex[v] = -1;
-        R->vseg[v] = -1;
-        /* an input vertex with a small angle is its own apex */
-        for (int k = R->dir_start[v]; k < R->dir_start[v + 1]; k++)
-            if (R->dir_class[k] == CLASS_SMALL)
-                R->apex[v] = v;
+        R->on[2 * v] = R->on[2 * v + 1] = -1;
+    }
+    return 0;
+}
+
+/* ---- the arms of small input angles -------------------------------------
+ *
+ * An arm of a small-angle apex X is one of X's initial subsegments in a
+ * small angle (a direction index k at X with class CLASS_SMALL).  Its
+ * points are the points created on it (R->on names the initial
+ * subsegment, so a point between two small angles belongs to both) and,
+ * where the caller says so, the vertex at its far end.  Two points on
+ * different arms of one small angle are the input's doing: a triangle
+ * whose shortest edge joins two created ones is left alone
+ * (protected_triangle), and neither kind makes a subsegment of the other
+ * arm encroached (check_subsegment). */
+
+/* The arm of X that vertex v lies on: a direction index at X, -2 for X
+ * itself, -1 if none.  The far end counts only with far_ends. */
+static int arm_of(const struct refine *R, int v, int x, int far_ends)
+{
+    if (v == x)
+        return -2;
+    if (v >= R->nverts0) {
+        for (int j = 0; j < 2; j++) {
+            int k = R->on[2 * v + j];
+            if (k >= 0 && R->dir_owner[k] == x && R->dir_class[k] == CLASS_SMALL)
+                return k;
+        }
+        return -1;
+    }
+    if (!far_ends || x >= R->nverts0)
+        return -1;
+    for (int k = R->dir_start[x]; k < R->dir_start[x + 1]; k++)
+        if (R->dir_class[k] == CLASS_SMALL && R->dir_owner[R->dir_twin[k]] == v)
+            return k;
+    return -1;
+}
+
+/* Do arms j and k (or X itself, -2) of apex X differ and make a small
+ * angle? */
+static int arms_apart(const struct refine *R, int j, int k)
+{
+    if (j == -1 || k == -1 || j == k)
+        return 0;
+    if (j == -2 || k == -2)
+        return 1;
+    return R->dir[2 * j] * R->dir[2 * k] + R->dir[2 * j + 1] * R->dir[2 * k + 1] > 0.5;
+}
+
+/* The small-angle apex that makes p-q an edge across one of its angles:
+ * p and q created points on two different arms of it, or one of them the
+ * apex and the other a created point on its arm; -1 if none.  Not the
+ * far ends: created points lie on concentric shells, while the ends of
+ * two arms may be at any distances (a 15-degree wedge with arms 4 and 1
+ * long must still be split). */
+static int across_small_angle(const struct refine *R, int p, int q)
+{
+    for (int i = 0; i < 2; i++) {
+        int v = i ? q : p;
+        if (v < R->nverts0)
+            continue;
+        for (int j = 0; j < 2; j++) {
+            int k = R->on[2 * v + j];
+            if (k < 0 || R->dir_class[k] != CLASS_SMALL)
+                continue;
+            int x = R->dir_owner[k];
+            if (arms_apart(R, arm_of(R, p, x, 0), arm_of(R, q, x, 0)))
+                return x;
+        }
+    }
+    return -1;
+}
+
+/* Does the subsegment a-b lie on an arm of a small angle that vertex w lies
+ * on another arm of (w created, or the arm's far end)?  Then w does not
+ * encroach upon it: on concentric shells the arms' points never encroach
+ * upon each other's pieces in exact arithmetic, and rounded ones, or the
+ * far ends of long thin wedges, would split the arms against each other
+ * without end (a 1e-6-degree hull sliver took 10^8 triangles).  Triangles
+ * that still need the split ask for it with their Steiner candidates. */
+static int arm_against_arm(const struct refine *R, int a, int b, int w)
+{
+    int k0 = -1, k1 = -1;
+    if (a >= R->nverts0)
+        k0 = R->on[2 * a], k1 = R->on[2 * a + 1];
+    else if (b >= R->nverts0)
+        k0 = R->on[2 * b], k1 = R->on[2 * b + 1];
+    else
+        for (int k = R->dir_start[a]; k < R->dir_start[a + 1]; k++)
+            if (R->dir_owner[R->dir_twin[k]] == b)
+                k0 = k, k1 = R->dir_twin[k];
+    for (int j = 0; j < 2; j++) {
+        int k = j ? k1 : k0;
+        if (k < 0 || R->dir_class[k] != CLASS_SMALL)
+            continue;
+        int rw = arm_of(R, w, R->dir_owner[k], 1);
+        if (rw >= 0 && arms_apart(R, k, rw))
+            return 1;
     }
     return 0;
 }
@@ -556,7 +654,8 @@ static int check_subsegment(struct refine *R, int sl)
         int tt = sides[k][0];
         if (!in_domain(m, tt))
             continue;
-        if (encroaches(R, pa, pb, mesh_point(m, m->tv[3 * tt + sides[k][1]])))
+        int w = m->tv[3 * tt + sides[k][1]];
+        if (encroaches(R, pa, pb, mesh_point(m, w)) && !arm_against_arm(R, a, b, w))
             return push_enc(R, a, b, 0);
     }
     return 0;
@@ -657,22 +756,17 @@ static int split_subsegment(struct refine *R, int a, int b)
         }
         type = VT_B;
     }
-    /* The apex of a small input angle this point's segment runs into: an
-     * end of this piece whose direction here is in a small angle, or that
-     * of a created end on the same segment -- never an input vertex's own
-     * tag, which may belong to other segments' angle. */
-    /* `arm` names the side of that angle: the apex's direction entry for
-     * this segment, so that points of two arms of one apex can be told from
-     * points of one arm (all hull edges share one constraint number). */
-    int apex = -1, arm = -1;
-    if (ca == CLASS_SMALL)
-        apex = a, arm = corner_dir(R, a, b);
-    else if (cb == CLASS_SMALL)
-        apex = b, arm = corner_dir(R, b, a);
-    else if (a >= R->nverts0 && R->apex[a] >= 0)
-        apex = R->apex[a], arm = R->vseg[a];
-    else if (b >= R->nverts0 && R->apex[b] >= 0)
-        apex = R->apex[b], arm = R->vseg[b];
+    /* The initial subsegment this point lies on, by its directions at both
+     * ends (the arms it belongs to): a created end's, or this piece's. */
+    int on0 = -1, on1 = -1;
+    if (a >= R->nverts0)
+        on0 = R->on[2 * a], on1 = R->on[2 * a + 1];
+    else if (b >= R->nverts0)
+        on0 = R->on[2 * b], on1 = R->on[2 * b + 1];
+    else
+        for (int k = R->dir_start[a]; k < R->dir_start[a + 1]; k++)
+            if (R->dir_owner[R->dir_twin[k]] == b)
+                on0 = k, on1 = R->dir_twin[k];
     /*
      * A point placed on a segment is rounded: it lies on the edge or just
      * beside it, and next to a flat triangle between two nearly collinear
@@ -716,7 +810,7 @@ static int split_subsegment(struct refine *R, int a, int b)
             R->guarded = 1;
             return SPLIT_SKIPPED;
         }
-        if ((v = add_vertex(R, p, type, apex, arm)) < 0)
+        if ((v = add_vertex(R, p, type, on0, on1)) < 0)
             return SPLIT_NOMEM;
         attributes_on_segment(R, v, a, b, t);
         r = insert_flips(m, v, t0, sl, R->s);
@@ -767,7 +861,7 @@ static int drain_segments(struct refine *R)
 
 /* ---- a bad triangle ------------------------------------------------------ */
 
-/* Is the small input angle rule protecting triangle t? */
+/* The apex of the small input angle whose rule protects triangle t, or -1. */
 static int protected_triangle(const struct refine *R, int t)
 {
     const struct mesh *m = R->m;
@@ -776,13 +870,9 @@ static int protected_triangle(const struct refine *R, int t)
     for (int i = 0; i < 3; i++)
         l[i] = dist2(mesh_point(m, tv[mesh_next(i)]), mesh_point(m, tv[mesh_prev(i)]));
     int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
-    int p = tv[mesh_next(k)], q = tv[mesh_prev(k)];
-    int ap = R->apex[p], aq = R->apex[q];
-    if (ap < 0 || ap != aq)
-        return 0;
     /* the apex itself and a point of its arms, or points of two different
      * arms of it -- not two points of one arm */
-    return p == ap || q == ap || (R->vseg[p] >= 0 && R->vseg[q] >= 0 && R->vseg[p] != R->vseg[q]);
+    return across_small_angle(R, tv[mesh_next(k)], tv[mesh_prev(k)]);
 }
 
 enum { TRI_DONE = 0, TRI_REQUEUE = 1, TRI_DROPPED = 2, TRI_NOMEM = -1 };
@@ -937,15 +1027,17 @@ static void report_small_angle(struct refine *R, int apex)
     const struct gdr_options *o = R->r->opts;
     if (!o->message)
         return;
-    double best = -1;
+    /* atan2, not acos: a cosine rounds to 1 below about 1e-8 radians */
+    double best = 4;
     for (int k = R->dir_start[apex]; k < R->dir_start[apex + 1]; k++)
         for (int j = R->dir_start[apex]; j < R->dir_start[apex + 1]; j++)
             if (j != k) {
-                double c = R->dir[2 * k] * R->dir[2 * j] + R->dir[2 * k + 1] * R->dir[2 * j + 1];
-                if (c > best)
-                    best = c;
+                const double *u = R->dir + 2 * k, *w = R->dir + 2 * j;
+                double a = atan2(fabs(u[0] * w[1] - u[1] * w[0]), u[0] * w[0] + u[1] * w[1]);
+                if (a < best)
+                    best = a;
             }
-    double deg = acos(best > 1 ? 1 : best) * (180 / 3.14159265358979323846);
+    double deg = best * (180 / 3.14159265358979323846);
     const double *p = mesh_point(R->m, apex);
     int e = R->r->exponent, orig = R->m->orig[apex];
     char msg[256], where[64];
@@ -986,11 +1078,12 @@ static void refine_free(struct refine *R)
         gdr_free(R->q[k].e);
     gdr_free(R->enc);
     gdr_free(R->vtype); /* NULL once handed to the run */
-    gdr_free(R->apex);
-    gdr_free(R->vseg);
+    gdr_free(R->on);
     gdr_free(R->dir_start);
     gdr_free(R->dir);
     gdr_free(R->dir_class);
+    gdr_free(R->dir_owner);
+    gdr_free(R->dir_twin);
     gdr_free(R->region_area);
     gdr_free(R->reported);
     strategy_view_free(&R->view);
@@ -1148,12 +1241,11 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
         int bad = still_there(m, &e) && in_domain(m, e.t) ? badness(&R, e.t) : 0;
         if (!bad)
             continue;
+        int apex;
         if (R.sin2_bound > 0 && bad <= NBUCKETS && !too_big(&R, e.t) &&
-            protected_triangle(&R, e.t)) {
+            (apex = protected_triangle(&R, e.t)) >= 0) {
             stats->protected_triangles++;
-            int apex = R.apex[m->tv[3 * e.t]] >= 0 ? R.apex[m->tv[3 * e.t]]
-                                                  : R.apex[m->tv[3 * e.t + 1]];
-            if (apex >= 0 && apex < R.nverts0 && !R.reported[apex]) {
+            if (!R.reported[apex]) {
                 R.reported[apex] = 1;
                 report_small_angle(&R, apex);
             }

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import describe, meshcheck, read_ele, read_node, run_gdr, write_node
+from conftest import describe, meshcheck, need, read_ele, read_node, run_gdr, write_node
 
 
 def field(x, y):
@@ -166,13 +166,13 @@ def test_refine_keeps_unused_vertex(tmp_path):
 
 # ---- 3: the triangle limit ------------------------------------------------
 
-SLIVER = "4 2 0 0\n1 1 1\n2 2 -1\n3 3 -1\n4 1.7e8 -1\n"
-SLIVER_HULL = "4 2 0 0\n1 1 1\n2 2 -1\n3 3 -1\n4 1.7e8 -1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n"
+# A strip 10^7 long and 1 wide: -q needs triangles about as long as it is
+# wide all along it (tens of millions), which no up-front estimate sees.
+STRIP = "4 2 0 0\n1 0 0\n2 1e7 0\n3 1e7 1\n4 0 1\n"
 
 
-def test_sliver_stops_at_triangle_limit(tmp_path):
-    (tmp_path / "t.node").write_text(SLIVER)
-    (tmp_path / "hull.poly").write_text(SLIVER_HULL)
+def test_strip_stops_at_triangle_limit(tmp_path):
+    (tmp_path / "t.node").write_text(STRIP)
     start = time.monotonic()
     proc = run_gdr("-Q -q --max-triangles=2000 t.node", tmp_path, timeout=30)
     assert proc.returncode == 8, describe(proc)
@@ -180,15 +180,12 @@ def test_sliver_stops_at_triangle_limit(tmp_path):
     assert "refinement stopped by the triangle limit" in proc.stderr, describe(proc)
     ntri = len(read_ele(tmp_path / "t.1.ele"))
     assert 200 < ntri <= 2000
-    # the hull's long sides are slanted: split points round off them, so the
-    # mesh is checked against the hull as a PSLG (which allows that rounding)
-    meshcheck(tmp_path / "t.1", "--poly", tmp_path / "hull.poly")
+    meshcheck(tmp_path / "t.1", "--convex")
 
 
-def test_sliver_default_under_memory_limit(tmp_path):
-    (tmp_path / "t.node").write_text(SLIVER)
-    # 64 MiB of address space (not the harness's 2 GiB, which takes minutes:
-    # refinement of this sliver costs more than linear time)
+def test_strip_default_under_memory_limit(tmp_path):
+    (tmp_path / "t.node").write_text(STRIP)
+    # 64 MiB of address space (not the harness's 2 GiB, which takes longer)
     import resource
 
     def limits():
@@ -212,6 +209,30 @@ def test_sliver_default_under_memory_limit(tmp_path):
     if proc.returncode == 3:
         assert "out of memory" in proc.stderr
         assert not (tmp_path / "t.1.ele").exists()
+
+
+# A hull sliver: the corner at (1.7e8, -1) is 6.7e-7 degrees.  The points of
+# its two arms used to split each other's pieces all along it (10^8
+# triangles, or out of memory); Triangle 1.6 makes 54 triangles.
+SLIVER = "4 2 0 0\n1 1 1\n2 2 -1\n3 3 -1\n4 1.7e8 -1\n"
+SLIVER_HULL = "4 2 0 0\n1 1 1\n2 2 -1\n3 3 -1\n4 1.7e8 -1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n"
+
+
+def test_hull_sliver_meshes_small(tmp_path):
+    (tmp_path / "t.node").write_text(SLIVER)
+    (tmp_path / "hull.poly").write_text(SLIVER_HULL)
+    start = time.monotonic()
+    proc = run_gdr("-q t.node", tmp_path, timeout=30)
+    assert proc.returncode == 0, describe(proc)
+    assert time.monotonic() - start < 5
+    assert "an input angle of 6.74e-07 degrees at vertex 4 (170000000, -1)" in proc.stderr
+    tri = need("triangle", "the reference mesher")
+    ref = tri.triangulate({"vertices": [[1, 1], [2, -1], [3, -1], [1.7e8, -1]]}, "qQ")
+    assert len(read_ele(tmp_path / "t.1.ele")) <= 2 * len(ref["triangles"])
+    # the hull's long sides are slanted: split points round off them, so the
+    # mesh is checked against the hull as a PSLG (which allows that rounding)
+    # and the bound holds away from the small angle
+    meshcheck(tmp_path / "t.1", "--poly", tmp_path / "hull.poly", "--min-angle", "20")
 
 
 # ---- 4: a tiny subsegment at a right-angle corner ---------------------------
