@@ -7,7 +7,15 @@
  * to it lies inside its diametral circle (or, with the lens rule, sees it
  * at more than 120 degrees), or when a candidate Steiner point would.  Bad
  * triangles -- smallest angle below the bound, or area above it -- wait in
- * a bucket queue, worst angle first.
+ * a bucket queue: those with the shortest shortest edge first (in steps of
+ * a quarter octave), and among those the worst angle first (four steps);
+ * too-big ones last.  Worst angle first alone (the order until 0.1) made
+ * meshes that lost their grading above about 30 degrees: lake.poly -q33
+ * 456 triangles against 388 now, brain.poly -q34 4772 against 1902,
+ * clusters.node -q34 10^8 (the triangle limit) against 5432; Triangle
+ * 1.6 makes 398, 1876 and 5701.  Small triangles first keep the fine
+ * parts fixed before their off-centres are taken as the size to match in
+ * the coarse ones (tools/strategy_table.py, the hook's scorecard).
  *
  * For a bad triangle the strategy (place.c) proposes a point; the core
  * checks that it lies in the selection circle (centre c, radius r(1-d2))
@@ -62,13 +70,18 @@
 #include <stdio.h>
 #include <string.h>
 
-#define NBUCKETS 256
+/* angle-bad buckets: NLENGTH shortest-edge classes x NANGLE angle classes */
+#define NLENGTH 1024
+#define NANGLE 4
+#define NBUCKETS (NLENGTH * NANGLE)
+/* classes of the smallest angle, for the progress display only */
+#define NPROGRESS 64
 #define GUARD_FACTOR 64.0
 
 enum { CLASS_NONE = 0, CLASS_RIGHT = 1 /* [60, 90) */, CLASS_SMALL = 2 /* < 60 */ };
 enum { VT_INPUT = 0, VT_A = 1, VT_B = 2, VT_C = 3, VT_SHELL = 4 };
 
-struct bad { int t, v[3]; };
+struct bad { int t, v[3], angle; /* progress class, or -1 */ };
 struct enc { int a, b, forced; };
 
 struct bucket {
@@ -94,8 +107,9 @@ struct refine {
     double *region_area;    /* scaled bound per treg value (index), 0 if none */
     int nregion_area;
     int use_tri_areas;      /* -r with .area: per previous triangle */
-    struct bucket q[NBUCKETS + 1]; /* the last bucket: only too big */
+    struct bucket *q;       /* NBUCKETS + 1; the last one: only too big */
     int lowest;
+    long waiting[NPROGRESS]; /* angle-bad entries queued, by angle class */
     struct enc *enc;
     int nenc, enc_cap;
     /* per internal vertex */
@@ -550,40 +564,55 @@ static int too_big(const struct refine *R, int t)
 }
 
 
-/* 0: good; otherwise 1 + the bucket it belongs in. */
+static int clamp(int k, int n)
+{
+    return k < 0 ? 0 : k >= n ? n - 1 : k;
+}
+
+/* 0: good; otherwise 1 + the bucket it belongs in (the top comment).  With
+ * angle, the progress class of an angle-bad triangle, else -1. */
 static int badness_pts(const struct refine *R, const double *a, const double *b,
-                       const double *c, int reg)
+                       const double *c, int reg, int *angle)
 {
     double l0 = dist2(b, c), l1 = dist2(c, a), l2 = dist2(a, b);
     double lmin = l0 < l1 ? (l0 < l2 ? l0 : l2) : (l1 < l2 ? l1 : l2);
     double area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    if (angle)
+        *angle = -1;
     if (R->sin2_bound > 0) {
         /* sin^2 of the smallest angle = (2A)^2 lmin / (l0 l1 l2) */
         double sin2 = area2 * area2 * lmin / (l0 * l1 * l2);
         if (sin2 < R->sin2_bound) {
-            int k = (int)(sin2 / R->sin2_bound * NBUCKETS);
-            return 1 + (k < 0 ? 0 : k >= NBUCKETS ? NBUCKETS - 1 : k);
+            double f = sin2 / R->sin2_bound;
+            /* lmin = m 2^e, m in [0.5, 1): a quarter octave of the length
+             * is half a step of e */
+            int e;
+            double mant = frexp(lmin, &e);
+            int len = clamp(2 * e + (mant >= 0.70710678118654752) + NLENGTH / 2, NLENGTH);
+            if (angle)
+                *angle = clamp((int)(f * NPROGRESS), NPROGRESS);
+            return 1 + len * NANGLE + clamp((int)(f * NANGLE), NANGLE);
         }
     }
     return too_big_pts(R, a, b, c, reg) ? 1 + NBUCKETS : 0;
 }
 
-static int badness(const struct refine *R, int t)
+static int badness(const struct refine *R, int t, int *angle)
 {
     const struct mesh *m = R->m;
     return badness_pts(R, mesh_point(m, m->tv[3 * t]), mesh_point(m, m->tv[3 * t + 1]),
-                       mesh_point(m, m->tv[3 * t + 2]), m->treg[t]);
+                       mesh_point(m, m->tv[3 * t + 2]), m->treg[t], angle);
 }
 
 /* For the view (strategy.h). */
 static int view_bad(const void *ctx, const double *a, const double *b, const double *c, int reg)
 {
-    return badness_pts(ctx, a, b, c, reg);
+    return badness_pts(ctx, a, b, c, reg, NULL);
 }
 
 static int push_bad(struct refine *R, int t)
 {
-    int k = badness(R, t);
+    int angle, k = badness(R, t, &angle);
     if (!k)
         return 0;
     struct bucket *b = &R->q[k - 1];
@@ -591,7 +620,10 @@ static int push_bad(struct refine *R, int t)
         b->head = b->len = 0;
     if (grow((void **)&b->e, &b->cap, b->len + 1, sizeof *b->e))
         return -1;
-    b->e[b->len++] = (struct bad){t, {R->m->tv[3 * t], R->m->tv[3 * t + 1], R->m->tv[3 * t + 2]}};
+    b->e[b->len++] = (struct bad){t, {R->m->tv[3 * t], R->m->tv[3 * t + 1], R->m->tv[3 * t + 2]},
+                                  angle};
+    if (angle >= 0)
+        R->waiting[angle]++;
     if (k - 1 < R->lowest)
         R->lowest = k - 1;
     return 0;
@@ -603,6 +635,8 @@ static int pop_bad(struct refine *R, struct bad *out)
         struct bucket *b = &R->q[R->lowest];
         if (b->head < b->len) {
             *out = b->e[b->head++];
+            if (out->angle >= 0)
+                R->waiting[out->angle]--;
             return 1;
         }
     }
@@ -1056,15 +1090,17 @@ static void report_small_angle(struct refine *R, int apex)
 
 /* Tell the caller's progress display how far refinement has got: the
  * triangle count and the smallest angle among the triangles waiting in the
- * queue (its lowest non-empty bucket), or the bound itself when only too-big
- * triangles wait: every other triangle already meets it. */
+ * queue (by its class), or the bound itself when only too-big triangles
+ * wait: every other triangle already meets it. */
 static void report_progress(const struct refine *R)
 {
     const struct gdr_options *o = R->r->opts;
     double worst = 0;
-    int k = R->lowest;
-    if (k < NBUCKETS && R->sin2_bound > 0) {
-        double s2 = (k + 0.5) / NBUCKETS * R->sin2_bound;
+    int k = 0;
+    while (k < NPROGRESS && R->waiting[k] == 0)
+        k++;
+    if (k < NPROGRESS && R->sin2_bound > 0) {
+        double s2 = (k + 0.5) / NPROGRESS * R->sin2_bound;
         worst = asin(sqrt(s2)) * (180 / 3.14159265358979323846);
     } else if (R->sin2_bound > 0) {
         worst = R->theta * (180 / 3.14159265358979323846); /* only area work left */
@@ -1074,8 +1110,9 @@ static void report_progress(const struct refine *R)
 
 static void refine_free(struct refine *R)
 {
-    for (int k = 0; k <= NBUCKETS; k++)
+    for (int k = 0; R->q && k <= NBUCKETS; k++)
         gdr_free(R->q[k].e);
+    gdr_free(R->q);
     gdr_free(R->enc);
     gdr_free(R->vtype); /* NULL once handed to the run */
     gdr_free(R->on);
@@ -1141,7 +1178,8 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
     R.cap = opts->max_steiner >= 0 ? opts->max_steiner : INT32_MAX / 8;
     R.lowest = NBUCKETS + 1;
     enum gdr_status st = GDR_OK;
-    if (setup_corners(&R) || setup_attributes(&R) ||
+    if (!(R.q = gdr_calloc((size_t)NBUCKETS + 1, sizeof *R.q)) || setup_corners(&R) ||
+        setup_attributes(&R) ||
         !(R.reported = gdr_calloc((size_t)R.nverts0 + 1, 1))) {
         refine_free(&R);
         return run_fail(err, GDR_ERR_NOMEM, "out of memory");
@@ -1238,7 +1276,7 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
         }
         if (!pop_bad(&R, &e))
             break;
-        int bad = still_there(m, &e) && in_domain(m, e.t) ? badness(&R, e.t) : 0;
+        int bad = still_there(m, &e) && in_domain(m, e.t) ? badness(&R, e.t, NULL) : 0;
         if (!bad)
             continue;
         int apex;

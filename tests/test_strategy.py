@@ -175,10 +175,16 @@ def test_plugin_errors(plugins, tmp_path, spec, message):
     assert not (tmp_path / "gear.1.ele").exists()
 
 
+def pslg(poly):
+    """-p for a .poly; a .node is a point set (its hull bounds the domain)."""
+    return "-p" if poly.suffix == ".poly" else "-"
+
+
 def count(poly, theta, strategy, folder):
     folder.mkdir(parents=True, exist_ok=True)
     shutil.copy(poly, folder)
-    proc = run_gdr([f"-pq{theta}M{strategy}", "-NEP", "--stats=s.json", poly.name], folder)
+    proc = run_gdr([f"{pslg(poly)}q{theta}M{strategy}", "-NEP", "--stats=s.json", poly.name],
+                   folder)
     assert proc.returncode == 0, describe(proc)
     return json.loads((folder / "s.json").read_text())["triangles"]
 
@@ -200,16 +206,19 @@ def optimised_against_offcentres(args):
         folder = folder / "g"
         folder.mkdir(parents=True)
         shutil.copy(poly, folder)
-        proc = run_gdr([f"-pq{theta}Mg", "--stats=s.json", poly.name], folder)
+        proc = run_gdr([f"{pslg(poly)}q{theta}Mg", "--stats=s.json", poly.name], folder)
         if proc.returncode != 0:
             return f"{poly.name} -q{theta}Mg: status {proc.returncode}\n{describe(proc)}"
         g = json.loads((folder / "s.json").read_text())["triangles"]
         if g > o:
             return f"{poly.name} -q{theta}: -Mg {g} triangles, -Mo {o}"
-        if theta in (20, 30):  # checked by test_every_strategy_meets_the_bound
+        if theta in (20, 30) and poly in INPUTS:  # test_every_strategy_meets_the_bound
             return None
+        # a point set's hull, split at rounded midpoints, is only nearly
+        # convex: those meshes are checked without a boundary to compare
+        against = ["--poly", poly.name] if poly.suffix == ".poly" else []
         checker = subprocess.run(
-            [str(REPO / "tools" / "meshcheck"), "-q", "--poly", poly.name, "--min-angle",
+            [str(REPO / "tools" / "meshcheck"), "-q", *against, "--min-angle",
              str(theta), f"{poly.stem}.1"], cwd=folder, capture_output=True, text=True)
         if checker.returncode != 0:
             return f"{poly.name} -q{theta}Mg: meshcheck: {checker.stdout}{checker.stderr}"
@@ -219,12 +228,15 @@ def optimised_against_offcentres(args):
 
 
 def test_optimised_never_loses_to_offcentres(tmp_path):
-    """The issue's target on the other examples: -Mg needs no more triangles
-    than -Mo (at low bounds most of them need few Steiner points, and -Mg
-    then usually finds no candidate better than -Mo's: the meshes tie)."""
+    """The issue's target on the other examples (the PSLGs, the MRI head and
+    the point sets): -Mg needs no more triangles than -Mo (at low bounds most
+    of them need few Steiner points, and -Mg then usually finds no candidate
+    better than -Mo's: the meshes tie)."""
     need(str(REPO / "tools" / "meshcheck"))
+    others = (INPUTS + [REPO / "examples" / "mri" / "head.poly"]
+              + sorted((REPO / "examples").glob("*.node")))
     cases = [(poly, theta, tmp_path / f"{poly.stem}-{theta}")
-             for poly in INPUTS if poly.name != "brain.poly"
+             for poly in others if poly.name != "brain.poly"
              for theta in [5, 10, 15, 20, 25, 30]]
     with multiprocessing.pool.ThreadPool(2) as pool:
         errors = [e for e in pool.map(optimised_against_offcentres, cases) if e]
