@@ -63,13 +63,14 @@ def measured(tmp_path_factory):
 # not to within rounding.  Both counts are the same metric for -Mc and -Mz.
 METRIC = {"line": "crossings", "pgm": "crossings_pixel"}
 
-# Measured, -Mc -> -Mz at -a0.004 (the closing note of the change has the table):
+# Measured, -Mc -> -Mz at -a0.004 (tools/zone_figures.py; with the
+# shortest-edge-first refinement queue of session 3):
 #   share of Steiner vertices in the zone (pgm / line), crossings (pgm pixel / line):
-#   q10: 3.2 -> 6.1% / 2.6 -> 7.0%,  105 -> 63 / 121 -> 57
-#   q15: 3.5 -> 6.5% / 3.2 -> 6.0%,  109 -> 66 / 121 -> 56
-#   q25: 3.2 -> 7.3% / 2.8 -> 7.2%,  110 -> 51 / 118 -> 24
-#   q30: 3.0 -> 7.8% / 3.0 -> 7.4%,  113 -> 55 / 122 -> 38
-# so shares at least 1.86x and crossings at most 0.61x (pgm) / 0.47x (line).
+#   q10: 3.1 -> 7.2% / 2.9 -> 6.9%,  114 -> 48 / 118 -> 31
+#   q15: 2.8 -> 6.7% / 2.5 -> 6.2%,  111 -> 72 / 118 -> 58
+#   q25: 2.5 -> 7.3% / 2.5 -> 7.0%,  104 -> 44 / 114 -> 33
+#   q30: 2.4 -> 7.1% / 2.4 -> 7.2%,  112 -> 57 / 118 -> 28
+# so shares at least 2.3x and crossings at most 0.65x (pgm) / 0.49x (line).
 @pytest.mark.parametrize("kind,crossing_factor", [("pgm", 0.75), ("line", 0.6)])
 @pytest.mark.parametrize("angle", [10, 15, 25, 30])
 def test_more_vertices_in_the_zone_fewer_edges_across_the_line(measured, kind, angle,
