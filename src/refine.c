@@ -409,6 +409,21 @@ static int setup_corners(struct refine *R)
  * (protected_triangle), and neither kind makes a subsegment of the other
  * arm encroached (check_subsegment). */
 
+/* The initial subsegment that subsegment a-b is part of, by its directions
+ * at its two ends (-1, -1 if none): a created end's, or a-b's own. */
+static void initial_subsegment(const struct refine *R, int a, int b, int *k0, int *k1)
+{
+    *k0 = *k1 = -1;
+    if (a >= R->nverts0)
+        *k0 = R->on[2 * a], *k1 = R->on[2 * a + 1];
+    else if (b >= R->nverts0)
+        *k0 = R->on[2 * b], *k1 = R->on[2 * b + 1];
+    else
+        for (int k = R->dir_start[a]; k < R->dir_start[a + 1]; k++)
+            if (R->dir_owner[R->dir_twin[k]] == b)
+                *k0 = k, *k1 = R->dir_twin[k];
+}
+
 /* The arm of X that vertex v lies on: a direction index at X, -2 for X
  * itself, -1 if none.  The far end counts only with far_ends. */
 static int arm_of(const struct refine *R, int v, int x, int far_ends)
@@ -475,15 +490,8 @@ static int across_small_angle(const struct refine *R, int p, int q)
  * that still need the split ask for it with their Steiner candidates. */
 static int arm_against_arm(const struct refine *R, int a, int b, int w)
 {
-    int k0 = -1, k1 = -1;
-    if (a >= R->nverts0)
-        k0 = R->on[2 * a], k1 = R->on[2 * a + 1];
-    else if (b >= R->nverts0)
-        k0 = R->on[2 * b], k1 = R->on[2 * b + 1];
-    else
-        for (int k = R->dir_start[a]; k < R->dir_start[a + 1]; k++)
-            if (R->dir_owner[R->dir_twin[k]] == b)
-                k0 = k, k1 = R->dir_twin[k];
+    int k0, k1;
+    initial_subsegment(R, a, b, &k0, &k1);
     for (int j = 0; j < 2; j++) {
         int k = j ? k1 : k0;
         if (k < 0 || R->dir_class[k] != CLASS_SMALL)
@@ -790,17 +798,9 @@ static int split_subsegment(struct refine *R, int a, int b)
         }
         type = VT_B;
     }
-    /* The initial subsegment this point lies on, by its directions at both
-     * ends (the arms it belongs to): a created end's, or this piece's. */
-    int on0 = -1, on1 = -1;
-    if (a >= R->nverts0)
-        on0 = R->on[2 * a], on1 = R->on[2 * a + 1];
-    else if (b >= R->nverts0)
-        on0 = R->on[2 * b], on1 = R->on[2 * b + 1];
-    else
-        for (int k = R->dir_start[a]; k < R->dir_start[a + 1]; k++)
-            if (R->dir_owner[R->dir_twin[k]] == b)
-                on0 = k, on1 = R->dir_twin[k];
+    /* the arms the point belongs to: those of the initial subsegment */
+    int on0, on1;
+    initial_subsegment(R, a, b, &on0, &on1);
     /*
      * A point placed on a segment is rounded: it lies on the edge or just
      * beside it, and next to a flat triangle between two nearly collinear
