@@ -582,8 +582,11 @@ int main(int argc, char **argv)
             fprintf(stderr, "gdr: -C: %s\n", report);
     }
 
-    char caption[512];
-    png_caption(caption, sizeof caption, generated, &mesh);
+    /* the caption's quality pass (three atan2 per triangle) only for an
+     * image: on every run it was a fifth of a large mesh's time */
+    char caption[512] = "";
+    if (w.png)
+        png_caption(caption, sizeof caption, generated, &mesh);
     w.png_opts.caption = caption;
     w.png_opts.angle_bound = opts.quality ? opts.min_angle : 0;
     int vtk_xml = w.vtk == GDR_VTK_XML_BINARY || w.vtk == GDR_VTK_XML_ASCII;

@@ -67,6 +67,7 @@
 #include "zone.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -108,7 +109,8 @@ struct refine {
     int nregion_area;
     int use_tri_areas;      /* -r with .area: per previous triangle */
     struct bucket *q;       /* NBUCKETS + 1; the last one: only too big */
-    int lowest;
+    uint64_t full[(NBUCKETS + 64) / 64]; /* which buckets hold entries */
+    int from;               /* no bit in full[] before this word */
     long waiting[NPROGRESS]; /* angle-bad entries queued, by angle class */
     struct enc *enc;
     int nenc, enc_cap;
@@ -626,28 +628,34 @@ static int push_bad(struct refine *R, int t)
     struct bucket *b = &R->q[k - 1];
     if (b->head > 0 && b->head == b->len)
         b->head = b->len = 0;
+    R->full[(k - 1) / 64] |= (uint64_t)1 << ((k - 1) % 64);
+    if ((k - 1) / 64 < R->from)
+        R->from = (k - 1) / 64;
     if (grow((void **)&b->e, &b->cap, b->len + 1, sizeof *b->e))
         return -1;
     b->e[b->len++] = (struct bad){t, {R->m->tv[3 * t], R->m->tv[3 * t + 1], R->m->tv[3 * t + 2]},
                                   angle};
     if (angle >= 0)
         R->waiting[angle]++;
-    if (k - 1 < R->lowest)
-        R->lowest = k - 1;
     return 0;
 }
 
 static int pop_bad(struct refine *R, struct bad *out)
 {
-    for (; R->lowest <= NBUCKETS; R->lowest++) {
-        struct bucket *b = &R->q[R->lowest];
-        if (b->head < b->len) {
-            *out = b->e[b->head++];
-            if (out->angle >= 0)
-                R->waiting[out->angle]--;
-            return 1;
+    /* the first bucket with entries, by its bit: a scan over thousands of
+     * empty buckets after every insertion cost a third more time */
+    for (int w = R->from; w < (NBUCKETS + 64) / 64; w = ++R->from)
+        while (R->full[w]) {
+            int k = 64 * w + __builtin_ctzll(R->full[w]);
+            struct bucket *b = &R->q[k];
+            if (b->head < b->len) {
+                *out = b->e[b->head++];
+                if (out->angle >= 0)
+                    R->waiting[out->angle]--;
+                return 1;
+            }
+            R->full[w] &= ~((uint64_t)1 << (k % 64));
         }
-    }
     return 0;
 }
 
@@ -1176,7 +1184,6 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
         }
     }
     R.cap = opts->max_steiner >= 0 ? opts->max_steiner : INT32_MAX / 8;
-    R.lowest = NBUCKETS + 1;
     enum gdr_status st = GDR_OK;
     if (!(R.q = gdr_calloc((size_t)NBUCKETS + 1, sizeof *R.q)) || setup_corners(&R) ||
         setup_attributes(&R) ||
