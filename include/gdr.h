@@ -44,7 +44,7 @@ enum gdr_status {
     GDR_ERR_NOMEM = 3,         /* an allocation failed */
     GDR_ERR_IO = 4,            /* a file could not be opened, read or written */
     GDR_ERR_CHECK = 5,         /* -C found the final mesh inconsistent */
-    GDR_ERR_UNIMPLEMENTED = 6, /* a switch a later version will implement */
+    GDR_ERR_UNIMPLEMENTED = 6, /* a feature this build lacks (images without OSMesa/libpng) */
     GDR_ERR_INTERNAL = 7,      /* a bug in gdr: please report it */
     GDR_INCOMPLETE = 8         /* the mesh was written, but refinement stopped
                                   (-S cap, runaway guard or triangle
@@ -202,7 +202,7 @@ struct gdr_options {
     int incremental;          /* -i  (accepted; gdr has one construction) */
     int sweepline;            /* -F  (accepted; gdr has one construction) */
     int no_alternating_cuts;  /* -l  (accepted; gdr has one construction) */
-    int split_segments;       /* -s  split segments instead of a CDT */
+    int split_segments;       /* -s  force segments in by midpoint splits */
     int check;                /* -C  re-check the final mesh exactly */
     int quiet;                /* -Q  no messages except errors */
     int verbose;              /* -V  statistics; repeat for more */
@@ -249,17 +249,13 @@ struct gdr_options {
 void gdr_options_init(struct gdr_options *opts);
 
 /* Apply a switch string.  Letters combine and numbers follow their letter
- * ("pq30a1e-5").  An unknown letter or malformed number is GDR_ERR_USAGE; a
- * switch that this version does not implement is GDR_ERR_UNIMPLEMENTED. */
+ * ("pq30a1e-5").  An unknown letter or malformed number is GDR_ERR_USAGE. */
 enum gdr_status gdr_options_parse(struct gdr_options *opts, const char *switches,
                                   struct gdr_error *err);
 
 /* Run once after every switch string has been parsed: reports conflicting
  * switches (-r with -I) as GDR_ERR_USAGE, and sends through opts->message
- * (unless -Q) one note per accepted switch that has no effect (-X -i -F -l).
- * A caller that got GDR_ERR_UNIMPLEMENTED from gdr_options_parse() should
- * keep parsing, call this, and report the unimplemented switch only if this
- * returns GDR_OK: usage errors come first. */
+ * (unless -Q) one note per accepted switch that has no effect (-X -i -F -l). */
 enum gdr_status gdr_options_check(const struct gdr_options *opts, struct gdr_error *err);
 
 /*
@@ -302,6 +298,7 @@ struct gdr_stats {
     long type_c;                /* midpoints of segments at input angles in [60, 90) */
     long type_shell;            /* concentric-shell splits at input angles < 60 */
     long crossings;             /* vertices where input segments cross */
+    long segment_splits;        /* -s: midpoints that forced segments in */
     long rejected;              /* candidates that would encroach upon a segment */
     long fallbacks;             /* proposals outside their region, replaced */
     long protected_triangles;   /* skinny triangles left alone at small input angles */
@@ -325,7 +322,8 @@ enum gdr_point_type {
     GDR_POINT_C = 3,            /* Type-C: a midpoint at an input angle in [60, 90) */
     GDR_POINT_SHELL = 4,        /* a concentric-shell split at an input angle < 60 */
     GDR_POINT_CROSSING = 5,     /* where two input segments cross */
-    GDR_POINT_MIDNODE = 6       /* an -o2 edge midpoint node */
+    GDR_POINT_MIDNODE = 6,      /* an -o2 edge midpoint node */
+    GDR_POINT_SPLIT = 7         /* -s: a midpoint that forced a segment in */
 };
 
 /*

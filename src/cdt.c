@@ -52,6 +52,7 @@ void cdt_free(struct cdt *c)
     gdr_free(c->loose);
     gdr_free(c->map_keys);
     gdr_free(c->map_vals);
+    gdr_free(c->pieces);
     memset(c, 0, sizeof *c);
 }
 
@@ -310,7 +311,7 @@ static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, const do
         m->nverts--;
         return CDT_FAILED;
     }
-    c->steiner[c->nsteiner++] = (struct cdt_steiner){v, r, l, tt};
+    c->steiner[c->nsteiner++] = (struct cdt_steiner){v, r, l, tt, 0};
     event(c, CDT_CROSSING, seg, other, v);
     *out = v;
     return CDT_OK;
@@ -482,6 +483,108 @@ int cdt_insert_segment(struct cdt *c, int a, int b, int seg)
     const double *pa = mesh_point(c->m, a), *pb = mesh_point(c->m, b);
     const double line[4] = {pa[0], pa[1], pb[0], pb[1]};
     return insert_piece(c, a, b, seg, line);
+}
+
+/* -s: can piece a->b be forced in by midpoint splits?  Walk along it: no if
+ * it crosses a segment edge or passes through a vertex (the midpoints would
+ * close in on that point).  1 if a-b is an edge or the way is clear. */
+static int piece_is_clear(struct cdt *c, int a, int b)
+{
+    struct mesh *m = c->m;
+    const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
+    int corner, t = insert_triangle_at(m, c->s, a, &corner);
+    if (t == MESH_NONE)
+        return 0;
+    /* the wedge at a that the direction a->b enters */
+    int start = t, cross = MESH_NONE;
+    for (int guard = 0; cross == MESH_NONE; guard++) {
+        if (guard > m->ntris)
+            return 0;
+        const int *tv = m->tv + 3 * t;
+        int u = tv[mesh_next(corner)], w = tv[mesh_prev(corner)];
+        if (u == b || w == b)
+            return 1;
+        if (u != MESH_INFINITE && w != MESH_INFINITE) {
+            double ou = pred_orient2d(pa, pb, mesh_point(m, u));
+            double ow = pred_orient2d(pa, pb, mesh_point(m, w));
+            if ((ou == 0 && same_direction(pa, pb, mesh_point(m, u))) ||
+                (ow == 0 && same_direction(pa, pb, mesh_point(m, w))))
+                return 0;
+            if (ou < 0 && ow > 0)
+                cross = 3 * t + corner;
+        }
+        if (cross == MESH_NONE) {
+            int sl = m->tn[3 * t + mesh_next(corner)];
+            t = slot_tri(sl);
+            corner = mesh_next(slot_corner(sl));
+            if (t == start)
+                return 0;
+        }
+    }
+    for (int guard = 0; guard <= m->ntris; guard++) {
+        if (mesh_segment(m, cross) != MESH_NONE)
+            return 0;
+        int s2 = m->tn[cross], t2 = slot_tri(s2), k = slot_corner(s2);
+        int z = m->tv[3 * t2 + k];
+        if (z == b)
+            return 1;
+        if (z == MESH_INFINITE)
+            return 0;
+        double oz = pred_orient2d(pa, pb, mesh_point(m, z));
+        if (oz == 0)
+            return 0;
+        cross = oz > 0 ? 3 * t2 + mesh_next(k) : 3 * t2 + mesh_prev(k);
+    }
+    return 0;
+}
+
+int cdt_split_segment(struct cdt *c, int a, int b, int seg)
+{
+    struct mesh *m = c->m;
+    const double *p0 = mesh_point(m, a), *p1 = mesh_point(m, b);
+    const double line[4] = {p0[0], p0[1], p1[0], p1[1]};
+    int n = 0;
+    if (ensure((void **)&c->pieces, &c->pieces_cap, 2, sizeof(int)))
+        return CDT_NOMEM;
+    c->pieces[n++] = a, c->pieces[n++] = b;
+    while (n > 0) {
+        b = c->pieces[--n], a = c->pieces[--n];
+        int sl = insert_find_edge(m, c->s, a, b);
+        if (sl != MESH_NONE) {
+            mark(c, sl, seg);
+            continue;
+        }
+        const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
+        double x = 0.5 * (pa[0] + pb[0]), y = 0.5 * (pa[1] + pb[1]);
+        int v = -1, r = INSERT_FAILED, twin;
+        if (piece_is_clear(c, a, b) && !(x == pa[0] && y == pa[1]) &&
+            !(x == pb[0] && y == pb[1])) {
+            if ((v = mesh_add_vertex(m, x, y, -1)) < 0 ||
+                ensure((void **)&c->steiner, &c->steiner_cap, c->nsteiner + 1,
+                       sizeof *c->steiner))
+                return CDT_NOMEM;
+            r = insert_vertex(m, v, MESH_NONE, c->s, &twin);
+            if (r == INSERT_NOMEM)
+                return CDT_NOMEM;
+            if (r != INSERT_OK)
+                m->nverts--;
+        }
+        if (r != INSERT_OK) {
+            /* not by midpoints: constrained, through crossings and vertices */
+            int res = insert_piece(c, a, b, seg, line);
+            if (res != CDT_OK)
+                return res;
+            continue;
+        }
+        c->steiner[c->nsteiner++] = (struct cdt_steiner){v, a, b, 0.5, 1};
+        c->nsplits++;
+        if (ensure((void **)&c->pieces, &c->pieces_cap, n + 4, sizeof(int)))
+            return CDT_NOMEM;
+        /* a-v first, so that the order of the splits is that of the segment */
+        c->pieces[n++] = v, c->pieces[n++] = b;
+        c->pieces[n++] = a, c->pieces[n++] = v;
+    }
+    return CDT_OK;
 }
 
 /* ---- carving and regions ------------------------------------------------ */

@@ -18,11 +18,13 @@ enum cdt_event {
 typedef void (*cdt_event_fn)(void *context, enum cdt_event what, int seg,
                              int other, int v);
 
-/* A vertex created where two segments cross: on the edge a-b (of segment
- * `seg`) at parameter t from a.  The caller interpolates attributes. */
+/* A vertex created where two segments cross, or (split) a midpoint -s
+ * inserted: on the edge a-b at parameter t from a.  The caller
+ * interpolates attributes. */
 struct cdt_steiner {
     int v, a, b;
     double t;
+    int split;
 };
 
 struct cdt {
@@ -30,9 +32,11 @@ struct cdt {
     struct insert_scratch *s;
     cdt_event_fn report;
     void *context;
-    /* Steiner vertices created so far (segment intersections). */
+    /* Steiner vertices created so far (segment intersections, -s midpoints). */
     struct cdt_steiner *steiner;
     int nsteiner, steiner_cap;
+    int nsplits;                    /* of them, -s midpoints */
+    int *pieces, pieces_cap;        /* -s: the pieces still to force in */
     /* scratch: the two chains, the replaced triangles, and the edge map */
     int *chain[2], chain_cap[2];
     int *cavity, cavity_cap;
@@ -51,6 +55,12 @@ enum { CDT_OK = 0, CDT_NOMEM = -1, CDT_FAILED = -2,
 /* Make the segment between vertices a and b (a != b) a union of mesh edges,
  * marked with number seg, keeping the triangulation constrained Delaunay. */
 int cdt_insert_segment(struct cdt *c, int a, int b, int seg);
+/* The same by splitting (-s, Ruppert's original recovery): while a piece of
+ * the segment is not an edge, insert its midpoint as a Delaunay vertex and
+ * go on with the two halves.  A piece that meets another segment or passes
+ * through a vertex, where the midpoints would close in on that point for
+ * ever, is recovered as by cdt_insert_segment. */
+int cdt_split_segment(struct cdt *c, int a, int b, int seg);
 
 /*
  * Carving and regions.  Triangles are flooded across edges that are not

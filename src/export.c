@@ -261,6 +261,9 @@ enum gdr_status export_mesh(struct run *r, struct gdr_mesh *out,
         if (num[v] >= 0)
             out->point_types[num[v]] = (unsigned char)type;
     }
+    for (int k = 0; k < r->cdt.nsteiner; k++)
+        if (r->cdt.steiner[k].split && num[r->cdt.steiner[k].v] >= 0)
+            out->point_types[num[r->cdt.steiner[k].v]] = GDR_POINT_SPLIT;
 
     /* Triangles, neighbours, regional attributes. */
     out->ntriangles = ntri;

@@ -131,13 +131,6 @@ static enum gdr_status scaled_points(const struct gdr_input *in, double **out,
 static enum gdr_status unsupported(const struct gdr_options *o,
                                    struct gdr_error *err)
 {
-    struct { int on; char letter; } later[] = {
-        {o->split_segments, 's'},
-    };
-    for (size_t i = 0; i < sizeof later / sizeof later[0]; i++)
-        if (later[i].on)
-            return run_fail(err, GDR_ERR_UNIMPLEMENTED,
-                        "switch -%c is not implemented yet", later[i].letter);
     if (o->user_test && !o->user_test_fn)
         return run_fail(err, GDR_ERR_USAGE,
                         "user_test is set but user_test_fn is NULL");
@@ -322,7 +315,11 @@ static enum gdr_status insert_constraints(struct run *r, const int *vmap,
             int i = (k - ns) % 3;
             a = tri[(i + 1) % 3], b = tri[(i + 2) % 3];
         }
-        int res = cdt_insert_segment(&r->cdt, vmap[a], vmap[b], k);
+        /* -s: input segments by midpoint splits; -r's triangle edges are
+         * edges already */
+        int res = k < ns && opts->split_segments
+                  ? cdt_split_segment(&r->cdt, vmap[a], vmap[b], k)
+                  : cdt_insert_segment(&r->cdt, vmap[a], vmap[b], k);
         if (res == CDT_NOMEM)
             st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
         else if (res != CDT_OK)
@@ -601,7 +598,8 @@ enum gdr_status gdr_triangulate(const struct gdr_options *opts,
     }
     if (st == GDR_OK)
         st = export_mesh(&r, out, err);
-    rstats.crossings = r.cdt.nsteiner;
+    rstats.crossings = r.cdt.nsteiner - r.cdt.nsplits;
+    rstats.segment_splits = r.cdt.nsplits;
     cdt_free(&r.cdt);
     insert_scratch_free(&r.scratch);
     mesh_free(&r.mesh);

@@ -21,7 +21,7 @@
  * carries triangle attributes, "region" (the first one); point data
  * "boundary_marker" (Int32) when the .node would carry markers,
  * "point_type" (UInt8: enum gdr_point_type, 0 input, 1-3 Type-A/B/C, 4 shell
- * split, 5 segment crossing, 6 -o2 midpoint node) and "attributes" (Float64,
+ * split, 5 segment crossing, 6 -o2 midpoint node, 7 -s midpoint) and "attributes" (Float64,
  * one component per vertex attribute; in the legacy layout a FIELD array,
  * since SCALARS allow at most four components).
  *

@@ -259,6 +259,9 @@ static void print_statistics(const struct gdr_input *in, const struct gdr_mesh *
         fprintf(stderr, "  Duplicate vertices ignored: %ld\n", m->stats.duplicates);
     if (m->stats.crossings)
         fprintf(stderr, "  Vertices added where segments cross: %ld\n", m->stats.crossings);
+    if (m->stats.segment_splits)
+        fprintf(stderr, "  Midpoints that forced segments in (-s): %ld\n",
+                m->stats.segment_splits);
     fprintf(stderr, "\n");
     const struct gdr_stats *s = &m->stats;
     if (s->type_a + s->type_b + s->type_c + s->type_shell + s->rejected > 0) {
@@ -397,7 +400,6 @@ int main(int argc, char **argv)
     const char *input = NULL;
     /* "not implemented" waits until every switch is parsed: a plain usage
      * error anywhere on the line is the more useful message. */
-    struct gdr_error unimplemented = {GDR_OK, ""};
 
     memset(&w, 0, sizeof w);
     gdr_png_options_init(&w.png_opts);
@@ -464,13 +466,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "gdr: unknown option %s (gdr -h lists the options)\n", a);
             return GDR_ERR_USAGE;
         } else if (a[0] == '-' && a[1] != '\0') {
-            enum gdr_status st = gdr_options_parse(&opts, a, &err);
-            if (st == GDR_ERR_UNIMPLEMENTED) {
-                if (unimplemented.status == GDR_OK)
-                    unimplemented = err;
-            } else if (st != GDR_OK) {
+            if (gdr_options_parse(&opts, a, &err) != GDR_OK)
                 return die(err.status, err.message);
-            }
         } else if (input) {
             fprintf(stderr, "gdr: more than one input file (%s and %s)\n", input, a);
             return GDR_ERR_USAGE;
@@ -480,8 +477,6 @@ int main(int argc, char **argv)
     }
     if (gdr_options_check(&opts, &err) != GDR_OK)
         return die(err.status, err.message);
-    if (unimplemented.status != GDR_OK)
-        return die(unimplemented.status, unimplemented.message);
     if (!opts.quiet)
         for (int i = 0; i < notes.n; i++)
             fprintf(stderr, "gdr: %s\n", notes.text[i]);

@@ -16,12 +16,10 @@
  * spliced together from the same rows at compile time, so the two cannot
  * disagree (tests/unit/test_options.c also checks them against each other).
  *
- * Error precedence.  gdr_options_parse() reads its whole string: a usage
- * error anywhere wins, then a conflict among the switches parsed so far
- * ("-rI", or "-I" then "-r"); otherwise the first not-yet-implemented switch
- * is reported as GDR_ERR_UNIMPLEMENTED, with its fields still set, so that
- * gdr_options_check() - run by the caller after every argument has been
- * parsed - can report a conflict with a later argument before it.
+ * Error precedence.  gdr_options_parse() stops at the first usage error,
+ * then reports a conflict among the switches parsed so far ("-rI", or "-I"
+ * then "-r"); gdr_options_check(), run by the caller after every argument
+ * has been parsed, reports one with a later argument.
  */
 /* newlocale/uselocale, strerror_r, fdopen: POSIX.1-2008 (the Makefile sets it too) */
 #ifndef _POSIX_C_SOURCE
@@ -46,15 +44,8 @@ enum opt_arg {
 enum opt_state {
     ST_DONE,      /* implemented */
     ST_NOEFFECT,  /* accepted; a note says it changes nothing */
-    ST_LIBRARY,   /* only through the library API */
-    ST_NOTYET     /* a later version implements it */
+    ST_LIBRARY    /* only through the library API */
 };
-
-/* The "(not yet)" marks of the usage lines, chosen by token pasting. */
-#define OPT_MARK_ST_DONE ""
-#define OPT_MARK_ST_NOEFFECT ""
-#define OPT_MARK_ST_LIBRARY ""
-#define OPT_MARK_ST_NOTYET " (not yet)"
 
 #define OPT_ONE_ALGORITHM "gdr has one construction algorithm"
 
@@ -118,8 +109,8 @@ enum opt_state {
     X('l', ARG_NONE, ST_NOEFFECT, "-l            ",                          \
       "accepted; " OPT_ONE_ALGORITHM,                                         \
       "switch -l has no effect: " OPT_ONE_ALGORITHM)                          \
-    X('s', ARG_NONE, ST_NOTYET, "-s            ",                            \
-      "split segments instead of constraining them", NULL)                    \
+    X('s', ARG_NONE, ST_DONE, "-s            ",                              \
+      "force segments in by midpoint splits, not as constraints", NULL)       \
     X('C', ARG_NONE, ST_DONE, "-C            ",                              \
       "re-check the final mesh with exact arithmetic", NULL)                  \
     X('Q', ARG_NONE, ST_DONE, "-Q            ",                              \
@@ -144,8 +135,7 @@ struct opt_switch {
 static const struct opt_switch opt_table[] = {OPT_TABLE(OPT_ROW)};
 #define OPT_COUNT (sizeof opt_table / sizeof opt_table[0])
 
-#define OPT_LINE(letter, arg, state, synopsis, doc, note) \
-    "  " synopsis doc OPT_MARK_##state "\n"
+#define OPT_LINE(letter, arg, state, synopsis, doc, note) "  " synopsis doc "\n"
 static const char opt_usage[] =
     "gdr " GDR_VERSION " - quality triangular meshes by Generalized Delaunay Refinement\n"
     "\n"
@@ -397,8 +387,6 @@ static enum gdr_status opt_unknown(const char *p, struct gdr_error *err)
 enum gdr_status gdr_options_parse(struct gdr_options *opts, const char *switches,
                                   struct gdr_error *err)
 {
-    struct gdr_error pending; /* the first not-yet-implemented switch */
-    int have_pending = 0;
     struct io_locale loc;
     const char *p = switches;
     enum gdr_status st = GDR_OK;
@@ -455,25 +443,15 @@ enum gdr_status gdr_options_parse(struct gdr_options *opts, const char *switches
             st = io_fail(err, GDR_ERR_USAGE,
                          "switch -%c is only available through the library API "
                          "(struct gdr_options.user_test)", letter);
-        } else if (sw->state == ST_NOTYET && !have_pending) {
-            io_fail(&pending, GDR_ERR_UNIMPLEMENTED, "switch -%c is not implemented yet",
-                    letter);
-            have_pending = 1;
         }
     }
     io_locale_leave(&loc);
     if (st != GDR_OK)
         return st;
-    /* A conflict among the switches seen so far is a usage error and
-     * outranks "not implemented", even for a caller that stops at the first
-     * failing argument (gdr_options_check repeats this at the end). */
+    /* a conflict among the switches seen so far (gdr_options_check
+     * repeats this once every argument is parsed) */
     if (opt_conflicts(opts, err) != GDR_OK)
         return GDR_ERR_USAGE;
-    if (have_pending) {
-        if (err != NULL)
-            *err = pending;
-        return GDR_ERR_UNIMPLEMENTED;
-    }
     return GDR_OK;
 }
 

@@ -233,7 +233,8 @@ void gdr_stats_json(const struct gdr_mesh *mesh, const struct gdr_quality *q,
             s->theory ? "true" : "false");
     json_real(f, "delta2", s->delta2, 1);
     json_real(f, "delta1", s->delta1, 1);
-    fprintf(f, "\"crossings\": %ld, ", s->crossings);
+    fprintf(f, "\"crossings\": %ld, \"segment_splits\": %ld, ", s->crossings,
+            s->segment_splits);
     fprintf(f, "\"type_a\": %ld, \"type_b\": %ld, \"type_c\": %ld, \"type_shell\": %ld, "
                "\"rejected\": %ld, \"fallbacks\": %ld, \"protected_triangles\": %ld, "
                "\"unsplittable\": %ld, \"stopped\": %d, ",

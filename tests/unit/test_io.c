@@ -538,7 +538,7 @@ static void test_locale_independence(void)
     {
         struct gdr_options o;
         gdr_options_init(&o);
-        CHECK_EQ_INT(gdr_options_parse(&o, "-a0.5", &e), GDR_ERR_UNIMPLEMENTED);
+        CHECK_EQ_INT(gdr_options_parse(&o, "-a0.5", &e), GDR_OK);
         CHECK(o.max_area == 0.5);
     }
     setlocale(LC_NUMERIC, "C");

@@ -3,8 +3,7 @@
  * and the option checks gdr_triangulate() makes before any work (the
  * strategies -Mz/-Mg it does not have, the -d conditions of the paper).
  *
- * Status: every switch parses except -s (GDR_ERR_UNIMPLEMENTED with "switch
- * -s is not implemented yet") and -u (library only).
+ * Status: every switch parses except -u (library only).
  */
 #include <math.h>
 #include <string.h>
@@ -158,37 +157,16 @@ static void test_notes(void)
     CHECK_EQ_INT(gdr_options_check(&o, &e), GDR_OK);
 }
 
-/* Every letter that is not implemented yet (-s): the exact message, alone or
- * glued to implemented letters (-v and -o2 among them). */
-static void test_unimplemented(void)
-{
-    static const char *cases[][2] = {
-        {"-s", "s"}, {"-es", "s"}, {"-pq30o2s", "s"}, {"-sv", "s"}, {"-vs", "s"},
-    };
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        struct gdr_options o;
-        struct gdr_error e;
-        char want[64];
-        snprintf(want, sizeof want, "switch -%s is not implemented yet", cases[i][1]);
-        CHECK_EQ_INT(parse(cases[i][0], &o, &e), GDR_ERR_UNIMPLEMENTED);
-        CHECK_EQ_INT(e.status, GDR_ERR_UNIMPLEMENTED);
-        CHECK(strcmp(e.message, want) == 0);
-        if (strcmp(e.message, want) != 0)
-            fprintf(stderr, "    %s: got \"%s\"\n", cases[i][0], e.message);
-    }
-}
-
-static void test_unimplemented_fields_are_set(void)
+static void test_grouped_fields_are_set(void)
 {
     struct gdr_options o;
     struct gdr_error e;
-    CHECK_EQ_INT(parse("-pq30a0.01vo2s", &o, &e), GDR_ERR_UNIMPLEMENTED);
-    CHECK(strcmp(e.message, "switch -s is not implemented yet") == 0);
+    CHECK_EQ_INT(parse("-pq30a0.01vo2s", &o, &e), GDR_OK);
     CHECK(o.poly && o.quality && o.area_limit && o.voronoi && o.split_segments);
     CHECK_EQ_INT(o.order, 2);
     CHECK(o.min_angle == 30.0);
     CHECK(o.max_area == 0.01);
-    /* a usage error later in the string wins over an unimplemented switch */
+    /* a usage error anywhere in the string is the result */
     CHECK_EQ_INT(parse("-sx", &o, &e), GDR_ERR_USAGE);
     CHECK(strcmp(e.message, "unknown switch -x") == 0);
     CHECK_EQ_INT(parse("-psq75", &o, &e), GDR_ERR_USAGE);
@@ -370,14 +348,13 @@ static enum gdr_status triangulate(const char *switches, struct gdr_mesh *mesh,
     gdr_options_init(&o);
     memset(mesh, 0, sizeof *mesh);
     enum gdr_status st = gdr_options_parse(&o, switches, e);
-    if (st != GDR_OK && st != GDR_ERR_UNIMPLEMENTED)
+    if (st != GDR_OK)
         return st;
     return gdr_triangulate(&o, &in, mesh, e);
 }
 
 /* What the parser accepts but the library refuses before any work: the
- * strategies that lack their input, the unimplemented switches (for a program
- * that ignores the parser's status), and deltas outside (3.1) and (3.2). */
+ * strategies that lack their input and deltas outside (3.1) and (3.2). */
 static void test_library_checks(void)
 {
     struct gdr_mesh m;
@@ -388,13 +365,11 @@ static void test_library_checks(void)
     CHECK_EQ_INT(m.ntriangles, 0);
     /* -M@ without a loaded plug-in (gdr_strategy_load) */
     CHECK_EQ_INT(triangulate("-qM@./p.so", &m, &e), GDR_ERR_USAGE);
-    CHECK_EQ_INT(triangulate("-s", &m, &e), GDR_ERR_UNIMPLEMENTED);
-    CHECK(strcmp(e.message, "switch -s is not implemented yet") == 0);
     gdr_mesh_free(&m);
 
     /* the strategies it has mesh the square; the defaults are recorded */
     static const char *fine[] = {"-v", "-o2", "-q", "-qMc", "-qMo", "-qMr", "-qMr7", "-q30", "-qD",
-                                 "-qY", "-qYY", "-qS0", "-a0.1", "-Da0.1"};
+                                 "-qY", "-qYY", "-qS0", "-a0.1", "-Da0.1", "-s", "-qs"};
     for (size_t i = 0; i < sizeof fine / sizeof fine[0]; i++) {
         CHECK_EQ_INT(triangulate(fine[i], &m, &e), GDR_OK);
         CHECK(m.ntriangles >= 2);
@@ -482,8 +457,7 @@ static void test_conflicts(void)
 }
 
 /* The usage text and the parser come from one table: every switch line's
- * letter parses, with "(not yet)" exactly on the unimplemented ones, and every
- * letter that parses has a line. */
+ * letter parses and every letter that parses has a line. */
 static void test_usage_matches_parser(void)
 {
     const char *u = gdr_usage();
@@ -512,18 +486,11 @@ static void test_usage_matches_parser(void)
         lines++;
         {
             const char *end = strchr(line + 1, '\n');
-            int notyet = 0;
             int len = end ? (int)(end - line - 1) : (int)strlen(line + 1);
             char text[160];
             snprintf(text, sizeof text, "%.*s", len, line + 1);
-            notyet = has(text, "(not yet)");
-            if (c == 'u')
-                CHECK_EQ_INT(st, GDR_ERR_USAGE);
-            else if (notyet)
-                CHECK_EQ_INT(st, GDR_ERR_UNIMPLEMENTED);
-            else
-                CHECK_EQ_INT(st, GDR_OK);
-            if ((c != 'u' && st != (notyet ? GDR_ERR_UNIMPLEMENTED : GDR_OK)))
+            CHECK_EQ_INT(st, c == 'u' ? GDR_ERR_USAGE : GDR_OK);
+            if (st != (c == 'u' ? GDR_ERR_USAGE : GDR_OK))
                 fprintf(stderr, "    usage line \"%s\" vs status %d\n", text, st);
             /* the docs start in one column and the lines fit 80 columns */
             CHECK(text[16] != ' ' && text[15] == ' ');
@@ -531,20 +498,6 @@ static void test_usage_matches_parser(void)
         }
     }
     CHECK_EQ_INT(lines, 34); /* Triangle 1.6's 32 switches, plus -d and -M */
-    /* exactly -s is marked */
-    {
-        int marks = 0;
-        for (const char *p = strstr(u, "(not yet)"); p; p = strstr(p + 1, "(not yet)"))
-            marks++;
-        CHECK_EQ_INT(marks, 1);
-        const char *lines_marked[] = {"\n  -s "};
-        for (int i = 0; i < 1; i++) {
-            const char *line = strstr(u, lines_marked[i]);
-            const char *end = line ? strchr(line + 1, '\n') : NULL;
-            const char *mark = line ? strstr(line, "(not yet)") : NULL;
-            CHECK(line && end && mark && mark < end);
-        }
-    }
 }
 
 int main(void)
@@ -554,8 +507,7 @@ int main(void)
     RUN(test_refinement_letters);
     RUN(test_no_effect_letters);
     RUN(test_notes);
-    RUN(test_unimplemented);
-    RUN(test_unimplemented_fields_are_set);
+    RUN(test_grouped_fields_are_set);
     RUN(test_numbers);
     RUN(test_bad_numbers);
     RUN(test_gdr_switches);
