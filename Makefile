@@ -102,8 +102,14 @@ $(BUILD)/tests/%: tests/unit/%.c $(LIB) $(HEADERS) tests/unit/check.h tests/unit
 # Python tests that validate every mesh with the independent checker.
 check: unit pytests
 
-unit: $(UNIT_BIN)
-	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; $$t; done
+# test_io's locale test needs a locale with a decimal comma: built into the
+# build folder (localedef needs no root; glibc finds it through LOCPATH).
+$(BUILD)/locale/de_DE.UTF-8/LC_NUMERIC: | $(BUILD)
+	@mkdir -p $(BUILD)/locale
+	-@localedef -c -i de_DE -f UTF-8 $(BUILD)/locale/de_DE.UTF-8 2>/dev/null
+
+unit: $(UNIT_BIN) $(BUILD)/locale/de_DE.UTF-8/LC_NUMERIC
+	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; LOCPATH=$(BUILD)/locale $$t; done
 
 cli: $(GDR) $(VENV)
 	GDR=$(GDR) $(PYTHON) -m pytest -q tests/test_cli_cases.py

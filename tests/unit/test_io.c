@@ -4,9 +4,9 @@
  * Files live in a fresh folder under /tmp.  Layout literals below follow the
  * files Triangle 1.6 wrote (box.1.node, box.1.ele, dots.1.v.edge in the
  * `triangle` Python package's data folder).  If the environment offers a
- * locale whose decimal point is ',' (e.g. LOCPATH with de_DE.UTF-8), the
- * locale test proves that reading and writing ignore it; otherwise it is
- * skipped.
+ * locale whose decimal point is ',' (`make unit` builds de_DE.UTF-8 with
+ * localedef and sets LOCPATH), the locale test proves that reading and
+ * writing ignore it; otherwise it is skipped, and under CI=true that fails.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -520,7 +520,10 @@ static void test_locale_independence(void)
     for (size_t i = 0; i < sizeof names / sizeof names[0] && !set; i++)
         set = setlocale(LC_NUMERIC, names[i]) != NULL;
     if (!set || localeconv()->decimal_point[0] != ',') {
-        fprintf(stderr, "    (no locale with a decimal comma: skipped)\n");
+        const char *ci = getenv("CI");
+        fprintf(stderr, "    (no locale with a decimal comma: skipped%s)\n",
+                ci && strcmp(ci, "true") == 0 ? ", which CI counts as a failure" : "");
+        CHECK(!(ci && strcmp(ci, "true") == 0));
         setlocale(LC_NUMERIC, "C");
         return;
     }
