@@ -108,8 +108,13 @@ $(BUILD)/locale/de_DE.UTF-8/LC_NUMERIC: | $(BUILD)
 	@mkdir -p $(BUILD)/locale
 	-@localedef -c -i de_DE -f UTF-8 $(BUILD)/locale/de_DE.UTF-8 2>/dev/null
 
-unit: $(UNIT_BIN) $(BUILD)/locale/de_DE.UTF-8/LC_NUMERIC
-	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; LOCPATH=$(BUILD)/locale $$t; done
+# test_poly_io compares with Triangle's sample files: those of the test venv's
+# `triangle` package when there is one (GDR_TRIANGLE_DATA overrides).
+unit: $(UNIT_BIN) $(BUILD)/locale/de_DE.UTF-8/LC_NUMERIC $(VENV)
+	@set -e; data=$${GDR_TRIANGLE_DATA:-$$($(PYTHON) -c 'import os, triangle; \
+	print(os.path.join(os.path.dirname(triangle.__file__), "data"))' 2>/dev/null)}; \
+	for t in $(UNIT_BIN); do echo "== $$t"; \
+	GDR_TRIANGLE_DATA=$$data LOCPATH=$(BUILD)/locale $$t; done
 
 cli: $(GDR) $(VENV)
 	GDR=$(GDR) $(PYTHON) -m pytest -q tests/test_cli_cases.py

@@ -702,7 +702,7 @@ static void test_triangle_files(void)
     const char *data = getenv("GDR_TRIANGLE_DATA");
     char src[TEST_PATH_SIZE];
     int tried = 0;
-    if (data == NULL)
+    if (data == NULL || data[0] == '\0')
         data = "/work/venv/lib/python3.11/site-packages/triangle/data";
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         char *node, *poly, *text, *cut;
@@ -755,8 +755,12 @@ static void test_triangle_files(void)
         free(text), free(node), free(poly);
         gdr_input_free(&in);
     }
-    if (!tried)
-        fprintf(stderr, "    (no Triangle data folder: skipped)\n");
+    if (!tried) {
+        const char *ci = getenv("CI");
+        fprintf(stderr, "    (no Triangle data folder: skipped%s)\n",
+                ci && strcmp(ci, "true") == 0 ? ", which CI counts as a failure" : "");
+        CHECK(!(ci && strcmp(ci, "true") == 0));
+    }
 }
 
 /* --- driver ------------------------------------------------------------ */
