@@ -317,46 +317,58 @@ static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, const do
     return CDT_OK;
 }
 
+/* Rotate counter-clockwise around a to the wedge that the direction a->b
+ * enters.  Either the way runs along an edge -- to b, or to a vertex on
+ * `line` in that direction: *along is its slot, *along_v its far end -- or
+ * it enters a triangle across *cross (the edge u-w, u on the right). */
+static int find_wedge(struct cdt *c, int a, int b, const double line[4], int *cross,
+                      int *along, int *along_v)
+{
+    struct mesh *m = c->m;
+    const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
+    int corner, t = insert_triangle_at(m, c->s, a, &corner);
+    *cross = *along = *along_v = MESH_NONE;
+    if (t == MESH_NONE)
+        return CDT_FAILED;
+    for (int start = t, guard = 0; guard <= m->ntris; guard++) {
+        const int *tv = m->tv + 3 * t;
+        int u = tv[mesh_next(corner)], w = tv[mesh_prev(corner)];
+        if (u != MESH_INFINITE && w != MESH_INFINITE) {
+            const double *pu = mesh_point(m, u), *pw = mesh_point(m, w);
+            double ou = pred_orient2d(pa, pb, pu), ow = pred_orient2d(pa, pb, pw);
+            if (u == b || ((ou == 0 || on_segment_line(line, pu)) && same_direction(pa, pb, pu))) {
+                *along = 3 * t + mesh_prev(corner); /* edge a-u */
+                *along_v = u;
+                return CDT_OK;
+            }
+            if (w == b || ((ow == 0 || on_segment_line(line, pw)) && same_direction(pa, pb, pw))) {
+                *along = 3 * t + mesh_next(corner); /* edge w-a */
+                *along_v = w;
+                return CDT_OK;
+            }
+            if (ou < 0 && ow > 0) {
+                *cross = 3 * t + corner;
+                return CDT_OK;
+            }
+        }
+        int sl = m->tn[3 * t + mesh_next(corner)];
+        t = slot_tri(sl);
+        corner = mesh_next(slot_corner(sl));
+        if (t == start)
+            break;
+    }
+    return CDT_FAILED;
+}
+
 /* Recover a->b, a piece of the input segment on `line` (its two ends). */
 static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[4])
 {
     struct mesh *m = c->m;
     while (a != b) {
         const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
-        int corner, t = insert_triangle_at(m, c->s, a, &corner);
-        if (t == MESH_NONE)
+        int cross, along, along_v;
+        if (find_wedge(c, a, b, line, &cross, &along, &along_v) != CDT_OK)
             return CDT_FAILED;
-        /* Rotate counter-clockwise around a to the wedge holding a->b. */
-        int start = t, cross = MESH_NONE, along = MESH_NONE, along_v = MESH_NONE;
-        for (int guard = 0;; guard++) {
-            if (guard > m->ntris)
-                return CDT_FAILED;
-            const int *tv = m->tv + 3 * t;
-            int u = tv[mesh_next(corner)], w = tv[mesh_prev(corner)];
-            if (u != MESH_INFINITE && w != MESH_INFINITE) {
-                const double *pu = mesh_point(m, u), *pw = mesh_point(m, w);
-                double ou = pred_orient2d(pa, pb, pu), ow = pred_orient2d(pa, pb, pw);
-                if (u == b || ((ou == 0 || on_segment_line(line, pu)) && same_direction(pa, pb, pu))) {
-                    along = 3 * t + mesh_prev(corner); /* edge a-u */
-                    along_v = u;
-                    break;
-                }
-                if (w == b || ((ow == 0 || on_segment_line(line, pw)) && same_direction(pa, pb, pw))) {
-                    along = 3 * t + mesh_next(corner); /* edge w-a */
-                    along_v = w;
-                    break;
-                }
-                if (ou < 0 && ow > 0) {
-                    cross = 3 * t + corner; /* edge u-w, u on the right */
-                    break;
-                }
-            }
-            int sl = m->tn[3 * t + mesh_next(corner)];
-            t = slot_tri(sl);
-            corner = mesh_next(slot_corner(sl));
-            if (t == start)
-                return CDT_FAILED;
-        }
         if (along != MESH_NONE) {
             if (along_v != b)
                 event(c, CDT_THROUGH, seg, MESH_NONE, along_v);
@@ -492,35 +504,13 @@ static int piece_is_clear(struct cdt *c, int a, int b)
 {
     struct mesh *m = c->m;
     const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
-    int corner, t = insert_triangle_at(m, c->s, a, &corner);
-    if (t == MESH_NONE)
+    /* the piece's own line: a vertex on it, not only on the segment's */
+    const double line[4] = {pa[0], pa[1], pb[0], pb[1]};
+    int cross, along, along_v;
+    if (find_wedge(c, a, b, line, &cross, &along, &along_v) != CDT_OK)
         return 0;
-    /* the wedge at a that the direction a->b enters */
-    int start = t, cross = MESH_NONE;
-    for (int guard = 0; cross == MESH_NONE; guard++) {
-        if (guard > m->ntris)
-            return 0;
-        const int *tv = m->tv + 3 * t;
-        int u = tv[mesh_next(corner)], w = tv[mesh_prev(corner)];
-        if (u == b || w == b)
-            return 1;
-        if (u != MESH_INFINITE && w != MESH_INFINITE) {
-            double ou = pred_orient2d(pa, pb, mesh_point(m, u));
-            double ow = pred_orient2d(pa, pb, mesh_point(m, w));
-            if ((ou == 0 && same_direction(pa, pb, mesh_point(m, u))) ||
-                (ow == 0 && same_direction(pa, pb, mesh_point(m, w))))
-                return 0;
-            if (ou < 0 && ow > 0)
-                cross = 3 * t + corner;
-        }
-        if (cross == MESH_NONE) {
-            int sl = m->tn[3 * t + mesh_next(corner)];
-            t = slot_tri(sl);
-            corner = mesh_next(slot_corner(sl));
-            if (t == start)
-                return 0;
-        }
-    }
+    if (along != MESH_NONE)
+        return along_v == b;
     for (int guard = 0; guard <= m->ntris; guard++) {
         if (mesh_segment(m, cross) != MESH_NONE)
             return 0;

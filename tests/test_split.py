@@ -13,7 +13,8 @@ import shutil
 
 import pytest
 
-from conftest import REPO, describe, meshcheck, need, run_gdr
+from conftest import REPO, describe, meshcheck, run_gdr
+from test_pslg import Poly, triangle_mesh
 
 INPUTS = sorted((REPO / "examples").glob("*.poly")) + sorted((REPO / "examples" / "pslg").glob("*.poly"))
 
@@ -32,33 +33,13 @@ def test_split_segments_mesh_is_valid(poly, tmp_path):
 
 
 def test_split_matches_triangle_vertex_counts(tmp_path):
-    triangle = need("triangle", "the reference mesher")
     differ = []
     for poly in INPUTS:
-        text = poly.read_text()
         shutil.copy(poly, tmp_path)
         proc = run_gdr(["-Qps", "--stats=s.json", poly.name], tmp_path)
         assert proc.returncode == 0, describe(proc)
         ours = json.loads((tmp_path / "s.json").read_text())["vertices"]
-        theirs = len(triangle.triangulate(_poly_dict(text), "psQ")["vertices"])
+        theirs = len(triangle_mesh(Poly(poly), "ps")[0])
         if ours != theirs:
             differ.append(f"{poly.name}: gdr {ours}, Triangle {theirs}")
     assert differ == ["letter_e.poly: gdr 13, Triangle 14"], differ
-
-
-def _poly_dict(text):
-    """The .poly's vertices, segments and holes as the triangle module wants."""
-    rows = [l.split("#")[0].split() for l in text.splitlines()]
-    rows = [r for r in rows if r]
-    nv, _, na, nb = (int(x) for x in rows[0])
-    verts = [[float(r[1]), float(r[2])] for r in rows[1:1 + nv]]
-    first = int(rows[1][0])
-    ns = int(rows[1 + nv][0])
-    segs = [[int(r[1]) - first, int(r[2]) - first] for r in rows[2 + nv:2 + nv + ns]]
-    k = 2 + nv + ns
-    nh = int(rows[k][0]) if k < len(rows) else 0
-    holes = [[float(r[1]), float(r[2])] for r in rows[k + 1:k + 1 + nh]]
-    d = {"vertices": verts, "segments": segs}
-    if holes:
-        d["holes"] = holes
-    return d

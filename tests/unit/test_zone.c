@@ -88,19 +88,29 @@ static void test_errors(void)
     gdr_zone_free(NULL);
 }
 
+/* The zone of spec and its strategy in *s; NULL (a failed check) if either
+ * does not come. */
+static struct gdr_zone *zone_with_strategy(const char *spec, struct gdr_strategy *s)
+{
+    struct gdr_zone *z = NULL;
+    struct gdr_error err;
+    CHECK_EQ_INT(gdr_zone_read(spec, &z, &err), GDR_OK);
+    if (!z)
+        return NULL;
+    CHECK_EQ_INT(zone_strategy(z, s), 0);
+    return z;
+}
+
 /* The strategy: a zone beside the circumcentre, within the disk, is chosen;
  * a zone out of reach gives the circumcentre. */
 static void test_strategy(void)
 {
     static const char text[] = "zone 0.01\n2\n0.3 -5\n0.3 5\n";
     write_file("s.zone", text, sizeof text - 1);
-    struct gdr_zone *z = NULL;
-    struct gdr_error err;
-    CHECK_EQ_INT(gdr_zone_read(path("s.zone"), &z, &err), GDR_OK);
+    struct gdr_strategy s;
+    struct gdr_zone *z = zone_with_strategy(path("s.zone"), &s);
     if (!z)
         return;
-    struct gdr_strategy s;
-    CHECK_EQ_INT(zone_strategy(z, &s), 0);
     CHECK_EQ_INT(zone_strategy(NULL, &s), -1);
     struct gdr_bad_triangle t;
     memset(&t, 0, sizeof t);
@@ -127,13 +137,10 @@ static void test_strategy_vertex(void)
 {
     static const char text[] = "zone 0.2\n3\n0.3 -5\n0.3 0.2\n0.3 5\n";
     write_file("v.zone", text, sizeof text - 1);
-    struct gdr_zone *z = NULL;
-    struct gdr_error err;
-    CHECK_EQ_INT(gdr_zone_read(path("v.zone"), &z, &err), GDR_OK);
+    struct gdr_strategy s;
+    struct gdr_zone *z = zone_with_strategy(path("v.zone"), &s);
     if (!z)
         return;
-    struct gdr_strategy s;
-    CHECK_EQ_INT(zone_strategy(z, &s), 0);
     struct gdr_bad_triangle t;
     memset(&t, 0, sizeof t);
     t.radius = 1, t.region_radius = 0.5, t.in_theory = 1, t.min_angle = 10;
@@ -165,13 +172,10 @@ static void test_image_ridge(void)
     write_file("r.pgm", pgm, (size_t)n + 2 * W * H);
     char spec[300];
     snprintf(spec, sizeof spec, "%s@0,0,%d,%d", path("r.pgm"), W, H);
-    struct gdr_zone *z = NULL;
-    struct gdr_error err;
-    CHECK_EQ_INT(gdr_zone_read(spec, &z, &err), GDR_OK);
+    struct gdr_strategy s;
+    struct gdr_zone *z = zone_with_strategy(spec, &s);
     if (!z)
         return;
-    struct gdr_strategy s;
-    CHECK_EQ_INT(zone_strategy(z, &s), 0);
     struct gdr_bad_triangle t;
     memset(&t, 0, sizeof t);
     t.centre[0] = 10, t.centre[1] = 4, t.radius = 2, t.region_radius = 1;
