@@ -16,6 +16,9 @@
 
 #include <stdlib.h>
 
+/* the plug-in ABI this was built for: gdr refuses a mismatch */
+GDR_PLUGIN_ABI_EXPORT;
+
 struct myplace {
     struct gdr_strategy s;
     double f;

@@ -19,6 +19,12 @@
  *     carry a message callback.  Separate threads may run separate meshes.
  *   - Memory handed out in a struct gdr_input or struct gdr_mesh is owned by
  *     that structure; release it with gdr_input_free() / gdr_mesh_free().
+ *     A struct gdr_input the caller fills with its own arrays stays the
+ *     caller's: gdr only reads them (never frees, keeps or changes them), so
+ *     do not call gdr_input_free() on it unless every array came from
+ *     malloc and may be freed.
+ *   - Only what this header declares is exported; the library's internals
+ *     are hidden (built with -fvisibility=hidden).
  */
 #ifndef GDR_H
 #define GDR_H
@@ -30,11 +36,25 @@
 extern "C" {
 #endif
 
-#define GDR_VERSION "0.1.0"
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC visibility push(default)
+#endif
 
-/* The default limit on the triangles an area bound may ask for (about 9 GB
- * of memory at gdr's ~90 bytes per triangle); see max_triangles. */
-#define GDR_DEFAULT_MAX_TRIANGLES 100000000L
+#define GDR_VERSION "0.1.0"
+/* The same as a number, major * 10000 + minor * 100 + patch, for #if. */
+#define GDR_VERSION_NUMBER 100
+/* The version of the library linked or loaded (GDR_VERSION of its build). */
+const char *gdr_version(void);
+
+/* A cap that does not apply: max_steiner and max_triangles of struct
+ * gdr_options (0 is a cap of none). */
+#define GDR_UNLIMITED (-1L)
+
+/* The default limit on the live triangles of a run, asked for by an area
+ * bound or reached in refinement (about 2.7 GB of memory at gdr's ~90
+ * bytes per triangle: no input grows past a few GiB unless asked to); see
+ * max_triangles. */
+#define GDR_DEFAULT_MAX_TRIANGLES 30000000L
 
 /* Status codes.  The command-line program exits with these values. */
 enum gdr_status {
@@ -86,6 +106,14 @@ typedef void (*gdr_message_fn)(void *context, const char *message);
  * All coordinates handed to and returned by a strategy are in the input's
  * (world) coordinates.
  */
+/* The selection region of a bad triangle (--region): the extended region
+ * E(t) of the manual's SELECTION REGIONS section (the default), which holds
+ * the paper's circle and Ungor's off-centre, or the paper's circle itself. */
+enum gdr_region {
+    GDR_REGION_EXTENDED = 0,
+    GDR_REGION_CIRCLE = 1
+};
+
 struct gdr_bad_triangle {
     double corner[3][2];        /* counter-clockwise */
     int shortest;               /* the shortest edge is opposite this corner */
@@ -97,6 +125,11 @@ struct gdr_bad_triangle {
     double min_angle;           /* the bound, degrees (0: an area-only refinement) */
     double max_area;            /* the area bound that applies here, 0: none */
     int in_theory;              /* 1 when the GDR proof covers the bound */
+    double region_reach;        /* the whole selection region lies within this
+                                   distance of c: with the extended region
+                                   (the default) often far more than
+                                   region_radius; gdr_view_in_region() tells
+                                   whether a point is in it */
 };
 
 struct gdr_bad_segment {
@@ -121,6 +154,10 @@ int gdr_view_triangle(const struct gdr_view *v, int k, double corners[3][2]);
  * triangle (or, for a segment, from the domain triangle beside it), or too
  * close to an existing vertex.  It never changes the mesh. */
 int gdr_view_cavity(const struct gdr_view *v, const double p[2], int *bad);
+/* Is p in the bad triangle's selection region -- the one the core checks
+ * proposals against (when in_theory is 0: the open circumdisk)?  1 or 0;
+ * -1 for a segment's view, which has no such region. */
+int gdr_view_in_region(const struct gdr_view *v, const double p[2]);
 
 struct gdr_strategy {
     const char *name;           /* for -V and --stats */
@@ -139,7 +176,10 @@ struct gdr_strategy {
 /* A plug-in is a shared object exporting
  *     const struct gdr_strategy *gdr_plugin_strategy(const char *argument);
  * (argument: the text after a ':' in -M@file.so:argument, or ""; NULL
- * refuses).  gdr_strategy_load() opens it (spec "FILE[:ARGUMENT]"; a spec
+ * refuses) and the ABI it was built for, by one line in its source:
+ *     GDR_PLUGIN_ABI_EXPORT;
+ * gdr refuses a plug-in built for another ABI (or exporting none), naming
+ * both numbers.  gdr_strategy_load() opens it (spec "FILE[:ARGUMENT]"; a spec
  * naming an existing file has no argument; FILE must contain a '/', as in
  * ./myplace.so, so that it is never looked up in the system's library
  * path); *handle must be passed to gdr_strategy_unload() after the last
@@ -147,8 +187,13 @@ struct gdr_strategy {
  * cannot be loaded, exports no gdr_plugin_strategy, refuses the argument,
  * or gives a strategy without a triangle function -- is GDR_ERR_USAGE with
  * *strategy and *handle NULL.  A plug-in that calls the gdr_view_*
- * functions needs them exported by the program: link it with
- * -Wl,--export-dynamic (the gdr program and gdr.pc's Libs do). */
+ * functions needs them exported by the program that loads it: link that
+ * program with -Wl,--export-dynamic-symbol='gdr_view_*' (the gdr program
+ * exports exactly those, src/plugin.list). */
+#define GDR_PLUGIN_ABI 1
+extern const int gdr_plugin_abi;
+#define GDR_PLUGIN_ABI_EXPORT const int gdr_plugin_abi = GDR_PLUGIN_ABI
+const struct gdr_strategy *gdr_plugin_strategy(const char *argument);
 enum gdr_status gdr_strategy_load(const char *spec, const struct gdr_strategy **strategy,
                                   void **handle, struct gdr_error *err);
 void gdr_strategy_unload(void *handle);
@@ -198,7 +243,7 @@ struct gdr_options {
     int zero_based;           /* -z  number output items from 0 */
     int order;                /* -o2 subparametric order: 1 or 2 */
     int no_steiner_boundary;  /* -Y  1: none on the boundary, 2 (-YY): on no segment */
-    long max_steiner;         /* -S  Steiner point cap; -1 = unlimited */
+    long max_steiner;         /* -S  Steiner point cap; GDR_UNLIMITED by default */
     int incremental;          /* -i  (accepted; gdr has one construction) */
     int sweepline;            /* -F  (accepted; gdr has one construction) */
     int no_alternating_cuts;  /* -l  (accepted; gdr has one construction) */
@@ -223,10 +268,12 @@ struct gdr_options {
     unsigned long seed;       /* -Mr<seed>  random placement seed */
     long max_triangles;       /* --max-triangles=N: refuse area bounds whose
                                  up-front estimate exceeds N triangles, and
-                                 stop refinement (stats.stopped = 3) before
+                                 stop refinement (GDR_STOP_TRIANGLES) before
                                  the live triangles (exterior included) pass
-                                 N (0: no limit); GDR_DEFAULT_MAX_TRIANGLES
-                                 by default */
+                                 N (GDR_UNLIMITED: no limit);
+                                 GDR_DEFAULT_MAX_TRIANGLES by default */
+    enum gdr_region region;   /* --region: the selection region of bad
+                                 triangles (GDR_REGION_EXTENDED by default) */
     int encroach_lens;        /* --lens: segments are encroached within their
                                  diametral lens (120 degrees), not circle */
     /* -u: a triangle t (corners a, b, c, counter-clockwise, and its area) is
@@ -288,6 +335,16 @@ struct gdr_input {
 
 void gdr_input_free(struct gdr_input *in);
 
+/* Why refinement stopped before every triangle met the bounds (stats.stopped). */
+enum gdr_stop {
+    GDR_STOP_NONE = 0,          /* it did not: every triangle meets them */
+    GDR_STOP_STEINER = 1,       /* the Steiner point cap (-S, max_steiner) */
+    GDR_STOP_GUARD = 2,         /* the runaway guard (lfs / 2^30; exit 7 within the proof) */
+    GDR_STOP_TRIANGLES = 3,     /* the triangle limit (max_triangles) */
+    GDR_STOP_UNMET = 4          /* it ended, with triangles missing the bounds
+                                   that no small input angle excuses */
+};
+
 /* Counters of one run, for -V and for scripts. */
 struct gdr_stats {
     long duplicates;            /* input vertices merged into an earlier twin */
@@ -301,17 +358,25 @@ struct gdr_stats {
     long segment_splits;        /* -s: midpoints that forced segments in */
     long rejected;              /* candidates that would encroach upon a segment */
     long fallbacks;             /* proposals outside their region, replaced */
+    long extended_points;       /* Type-A points outside the paper's circle,
+                                   inside the extended region E(t) */
+    long occupied_circles;      /* subsegments left whole while a vertex on a
+                                   feature apart from them lay in their
+                                   diametral circle */
     long protected_triangles;   /* skinny triangles left alone at small input angles */
     long unsplittable;          /* segments -Y/-YY or rounding kept from splitting */
-    int stopped;                /* refinement stopped early: 1 by -S, 2 by the guard,
-                                   3 by the triangle limit (max_triangles) */
+    enum gdr_stop stopped;      /* why refinement stopped early, if it did */
     char strategy;              /* the placement strategy's letter */
     int theory;                 /* 1 if the GDR proof covers the angle bound */
     double delta2, delta1;      /* the selection parameters used */
+    enum gdr_region region;     /* the selection region used */
     double seconds_construct;   /* wall time of the Delaunay construction */
     double seconds_segments;    /* segment recovery and carving */
     double seconds_refine;      /* quality refinement */
     double seconds_total;
+    double seconds_carve;       /* of seconds_segments: carving holes and the
+                                   exterior, spreading regions */
+    double seconds_export;      /* building the output arrays */
 };
 
 /* Where each mesh vertex came from: the paper's point types. */
@@ -399,6 +464,16 @@ void gdr_quality_print(const struct gdr_quality *q, FILE *stream);
  * --stats=FILE), followed by a newline. */
 void gdr_stats_json(const struct gdr_mesh *mesh, const struct gdr_quality *q,
                     int input_vertices, FILE *stream);
+/* The same object written to "<name>" (the file --stats=NAME writes) through
+ * a temporary file renamed into place; "-" is standard output. */
+enum gdr_status gdr_write_stats(const char *name, const struct gdr_mesh *mesh, int ninput,
+                                struct gdr_error *err);
+
+/* gdr's number syntax (every reader and switch uses it): 0 when text is
+ * exactly one decimal number ([+|-] digits [. digits] [e [+|-] digits]; no
+ * hexadecimal, inf or nan) within the range of a double, nonzero otherwise.
+ * Independent of the program's locale. */
+int gdr_parse_real(const char *text, double *value);
 
 /*
  * File formats (Triangle's).  Readers are strict: any malformed line is an
@@ -466,21 +541,11 @@ enum gdr_status gdr_write_poly(const char *base, const struct gdr_mesh *m,
 /* VTK output (--vtk): "<base>.vtu" (XML UnstructuredGrid, raw appended
  * binary, UInt64 headers, little-endian; or ASCII DataArrays) or "<base>.vtk"
  * (legacy ASCII).  Cell data min_angle (degrees), radius_edge, area, region
- * (first triangle attribute, if any); point data boundary_marker.  The three
- * gdr_write_vtu* / _legacy forms take the common writer arguments. */
+ * (first triangle attribute, if any); point data boundary_marker. */
 enum gdr_vtk_format { GDR_VTK_XML_BINARY = 1, GDR_VTK_XML_ASCII = 2, GDR_VTK_LEGACY = 3 };
 enum gdr_status gdr_write_vtk(const char *base, const struct gdr_mesh *m,
                               const struct gdr_options *opts, enum gdr_vtk_format format,
                               const char *generated_by, struct gdr_error *err);
-enum gdr_status gdr_write_vtu(const char *base, const struct gdr_mesh *m,
-                              const struct gdr_options *opts,
-                              const char *generated_by, struct gdr_error *err);
-enum gdr_status gdr_write_vtu_ascii(const char *base, const struct gdr_mesh *m,
-                                    const struct gdr_options *opts,
-                                    const char *generated_by, struct gdr_error *err);
-enum gdr_status gdr_write_vtk_legacy(const char *base, const struct gdr_mesh *m,
-                                     const struct gdr_options *opts,
-                                     const char *generated_by, struct gdr_error *err);
 
 /* gmsh MSH output (--msh): "<base>.msh", ASCII format 2.2 or 4.1.  Nodes
  * 1..N in .node order (z = 0); line elements for the segments and any other
@@ -515,6 +580,10 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
 
 /* The usage text printed by `gdr -h`. */
 const char *gdr_usage(void);
+
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC visibility pop
+#endif
 
 #ifdef __cplusplus
 }

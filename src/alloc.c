@@ -6,11 +6,12 @@
  * A second countdown, GDR_FAIL_WRITE=n, makes the n-th write of an output
  * file fail with ENOSPC (io_write.c asks gdr_write_should_fail()).  That
  * build exists only for the out-of-memory and failed-write tests
- * (tests/test_failures.py); the two countdowns are the only process-wide
+ * (tests/test_out_of_memory.py, tests/test_safe_output.py); the two countdowns are the only process-wide
  * state in the library and are absent from the normal build.
  */
 #include "alloc.h"
 
+#include <limits.h>
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -72,4 +73,21 @@ void *gdr_malloc_array(size_t count, size_t size)
     if (size && count > SIZE_MAX / size)
         return NULL;
     return gdr_malloc(count * size);
+}
+
+int gdr_grow(void **p, int *cap, int need, size_t elem)
+{
+    if (need <= *cap)
+        return 0;
+    long long n = *cap ? *cap : 64;
+    while (n < need)
+        n *= 2;
+    if (n > INT_MAX || (elem && (size_t)n > SIZE_MAX / elem))
+        return -1;
+    void *q = gdr_realloc(*p, (size_t)n * elem);
+    if (!q)
+        return -1;
+    *p = q;
+    *cap = (int)n;
+    return 0;
 }

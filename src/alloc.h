@@ -18,6 +18,11 @@ void gdr_free(void *p);
 /* Overflow-checked count * size for array allocations; NULL on overflow. */
 void *gdr_malloc_array(size_t count, size_t size);
 
+/* Make room for `need` elements of `elem` bytes in *p, whose capacity is
+ * *cap: doubling from 64, overflow-checked.  0, or -1 when out of memory
+ * (or past what an int counts); *p is then unchanged. */
+int gdr_grow(void **p, int *cap, int need, size_t elem);
+
 #ifdef GDR_ALLOC_FAILURES
 /* Test build only: nonzero when this output write is the n-th one of
  * GDR_FAIL_WRITE=n, which must then fail as if the disk were full. */

@@ -28,6 +28,8 @@
 #include "alloc.h"
 #include "predicates.h"
 
+#include <float.h>
+#include <math.h>
 #include <string.h>
 
 #define MAP_EMPTY 0xFFFFFFFFFFFFFFFFull
@@ -41,6 +43,7 @@ void cdt_init(struct cdt *c, struct mesh *m, struct insert_scratch *s,
     c->s = s;
     c->report = report;
     c->context = context;
+    c->fail_other = MESH_NONE;
 }
 
 void cdt_free(struct cdt *c)
@@ -52,6 +55,7 @@ void cdt_free(struct cdt *c)
     gdr_free(c->loose);
     gdr_free(c->map_keys);
     gdr_free(c->map_vals);
+    gdr_free(c->map_used);
     gdr_free(c->pieces);
     memset(c, 0, sizeof *c);
 }
@@ -84,6 +88,10 @@ static unsigned long long edge_key(int from, int to)
     return ((unsigned long long)(unsigned)from << 32) | (unsigned)to;
 }
 
+/* Empty the map for a cavity of `nedges` pending edges.  Only the entries
+ * the last cavity filled are cleared: after one long segment made the map
+ * large, clearing all of it for every later cavity was half the time of a
+ * polygon's CDT (tools/BENCHMARKS.md, issue 14). */
 static int map_reset(struct cdt *c, int nedges)
 {
     int need = 4;
@@ -92,16 +100,22 @@ static int map_reset(struct cdt *c, int nedges)
     if (need > c->map_cap) {
         gdr_free(c->map_keys);
         gdr_free(c->map_vals);
+        gdr_free(c->map_used);
         c->map_keys = gdr_malloc_array((size_t)need, sizeof *c->map_keys);
         c->map_vals = gdr_malloc_array((size_t)need, sizeof *c->map_vals);
-        if (!c->map_keys || !c->map_vals) {
+        c->map_used = gdr_malloc_array((size_t)need, sizeof *c->map_used);
+        if (!c->map_keys || !c->map_vals || !c->map_used) {
             c->map_cap = 0;
             return -1;
         }
         c->map_cap = need;
+        for (int i = 0; i < c->map_cap; i++)
+            c->map_keys[i] = MAP_EMPTY;
+    } else {
+        for (int k = 0; k < c->map_nused; k++)
+            c->map_keys[c->map_used[k]] = MAP_EMPTY;
     }
-    for (int i = 0; i < c->map_cap; i++)
-        c->map_keys[i] = MAP_EMPTY;
+    c->map_nused = 0;
     return 0;
 }
 
@@ -119,6 +133,7 @@ static void map_put(struct cdt *c, int from, int to, int slot)
         i = (i + 1) & (unsigned)(c->map_cap - 1);
     c->map_keys[i] = k;
     c->map_vals[i] = slot;
+    c->map_used[c->map_nused++] = (int)i;
 }
 
 /* Remove and return the slot stored for from->to, or MESH_NONE. */
@@ -152,6 +167,9 @@ static int emit_triangle(struct cdt *c, int t, int x, int y, int z)
     }
     int *tv = m->tv + 3 * t;
     tv[0] = x, tv[1] = y, tv[2] = z;
+    mesh_set_hint(m, x, t);
+    mesh_set_hint(m, y, t);
+    mesh_set_hint(m, z, t);
     m->treg[t] = 0;
     for (int i = 0; i < 3; i++) {
         int from = tv[mesh_next(i)], to = tv[mesh_prev(i)];
@@ -195,7 +213,9 @@ static int fill_polygon(struct cdt *c, const int *chain, int lo, int hi, int *ne
 /* Is q on the ray from a through b (given that a, b, q are collinear)? */
 static int same_direction(const double *a, const double *b, const double *q)
 {
-    if (a[0] != b[0])
+    /* along the segment's longer axis: on a nearly vertical segment the x
+     * differences are rounding */
+    if (fabs(b[0] - a[0]) >= fabs(b[1] - a[1]))
         return (b[0] > a[0]) == (q[0] > a[0]) && q[0] != a[0];
     return (b[1] > a[1]) == (q[1] > a[1]) && q[1] != a[1];
 }
@@ -235,6 +255,85 @@ static int chain_push(struct cdt *c, int side, int *n, int z)
 static int on_segment_line(const double line[4], const double *p)
 {
     return pred_orient2d(line, line + 2, p) == 0;
+}
+
+/* Does q lie further along the segment's line than p?  Recovery goes
+ * through a vertex on or near the segment only then: two vertices beside a
+ * long segment, far within its tolerance (near_segment), or a nearly
+ * vertical one whose x differences are rounding (same_direction looks at x),
+ * sent it back and forth for ever (fuzz range-1e33). */
+static int ahead_on_line(const double line[4], const double *p, const double *q)
+{
+    double dx = line[2] - line[0], dy = line[3] - line[1];
+    return (q[0] - p[0]) * dx + (q[1] - p[1]) * dy > 0;
+}
+
+static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[4]);
+
+/*
+ * The rounded crossing v of the segment edge r-l at slot sl lies in neither
+ * of the edge's triangles: a vertex a few rounding units from r-l makes one
+ * of them a sliver thinner than the rounding.  Take the edge out of the
+ * constraints, insert v where it lies (Lawson flips keep the rest
+ * constrained Delaunay) and put segment `other` back as r-v-l: a polyline
+ * within rounding of the old edge, the near vertex staying on its side or
+ * joining it.  A v that rounds onto a vertex w crosses there: *out = w.
+ */
+static int split_crossing_off_edge(struct cdt *c, int sl, int v, int other, int *out)
+{
+    struct mesh *m = c->m;
+    int t = slot_tri(sl), i = slot_corner(sl);
+    int r = m->tv[3 * t + mesh_next(i)], l = m->tv[3 * t + mesh_prev(i)];
+    const double *pv = mesh_point(m, v);
+    int t0 = locate(m, pv, c->s);
+    if (mesh_is_ghost(m, t0))
+        return CDT_FAILED;
+    const int *tv = m->tv + 3 * t0;
+    int at = MESH_NONE;
+    for (int k = 0; k < 3; k++) {
+        const double *q = mesh_point(m, tv[k]);
+        if (q[0] == pv[0] && q[1] == pv[1])
+            at = tv[k];
+    }
+    mesh_set_segment(m, sl, MESH_NONE);
+    if (at == MESH_NONE) {
+        int res = insert_flips(m, v, t0, MESH_NONE, c->s);
+        if (res == INSERT_NOMEM)
+            return CDT_NOMEM;
+        if (res != INSERT_OK) { /* on another segment: no safe place */
+            mesh_set_segment(m, sl, other);
+            return CDT_FAILED;
+        }
+    }
+    *out = at == MESH_NONE ? v : at;
+    /* each piece on its own line: l lies on the old edge's line */
+    const double *pr = mesh_point(m, r), *pl = mesh_point(m, l), *po = mesh_point(m, *out);
+    const double line0[4] = {pr[0], pr[1], po[0], po[1]};
+    const double line1[4] = {po[0], po[1], pl[0], pl[1]};
+    int res = insert_piece(c, r, *out, other, line0);
+    if (res == CDT_OK)
+        res = insert_piece(c, *out, l, other, line1);
+    return res;
+}
+
+/*
+ * Is p, off the line a->b by o = orient2d(a, b, p), within a few rounding
+ * units of the segment, strictly between its ends?  Such a vertex is on it
+ * as far as its input can say (a T-junction written in decimals, a midpoint
+ * rounded): the segment goes through it, instead of passing it at 10^-16
+ * and forcing a sliver that no split can repair.  Four units of the largest
+ * coordinate: an input point rounded once lies within half a unit.
+ */
+static int near_segment(const double *a, const double *b, const double *p, double o)
+{
+    double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy;
+    double t = (p[0] - a[0]) * dx + (p[1] - a[1]) * dy;
+    if (!(t > 0 && t < len2))
+        return 0;
+    double big = fmax(fmax(fabs(a[0]), fabs(a[1])), fmax(fmax(fabs(b[0]), fabs(b[1])),
+                                                          fmax(fabs(p[0]), fabs(p[1]))));
+    double tol = 4 * DBL_EPSILON * big;
+    return o * o <= tol * tol * len2;
 }
 
 /* Insert a vertex where segment a->b crosses the segment edge at slot sl;
@@ -290,26 +389,33 @@ static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, const do
      * to a vertex for double precision). */
     int t0 = MESH_NONE;
     for (int k = 0; k < 2 && t0 == MESH_NONE; k++) {
-        int t = k ? slot_tri(m->tn[sl]) : slot_tri(sl), inside = !mesh_is_ghost(m, t);
+        int tri = k ? slot_tri(m->tn[sl]) : slot_tri(sl), inside = !mesh_is_ghost(m, tri);
         int se = k ? slot_corner(m->tn[sl]) : slot_corner(sl);
-        /* on the crossed edge or strictly inside: on another edge of t the
+        /* on the crossed edge or strictly inside: on another edge of tri the
          * split would leave a flat triangle */
-        for (int i = 0; i < 3 && inside; i++) {
-            double o = pred_orient2d(mesh_point(m, m->tv[3 * t + mesh_next(i)]),
-                                     mesh_point(m, m->tv[3 * t + mesh_prev(i)]),
+        for (int j = 0; j < 3 && inside; j++) {
+            double o = pred_orient2d(mesh_point(m, m->tv[3 * tri + mesh_next(j)]),
+                                     mesh_point(m, m->tv[3 * tri + mesh_prev(j)]),
                                      mesh_point(m, v));
-            inside = i == se ? o >= 0 : o > 0;
+            inside = j == se ? o >= 0 : o > 0;
         }
         if (inside)
-            t0 = t;
+            t0 = tri;
     }
     int res = t0 == MESH_NONE ? INSERT_FAILED : insert_flips(m, v, t0, sl, c->s);
     if (res == INSERT_NOMEM)
         return CDT_NOMEM;
     if (res != INSERT_OK) {
-        /* Rounded onto an existing vertex or off the edge: drop it. */
-        m->nverts--;
-        return CDT_FAILED;
+        int at, r2 = split_crossing_off_edge(c, sl, v, other, &at);
+        if (r2 == CDT_FAILED && c->fail_other == MESH_NONE)
+            c->fail_other = other, c->fail_xy[0] = x, c->fail_xy[1] = y;
+        if (r2 != CDT_OK || at != v) {
+            m->nverts--; /* not inserted, or rounded onto vertex `at` */
+            if (r2 == CDT_OK)
+                event(c, CDT_THROUGH, seg, MESH_NONE, at);
+            *out = at;
+            return r2;
+        }
     }
     c->steiner[c->nsteiner++] = (struct cdt_steiner){v, r, l, tt, 0};
     event(c, CDT_CROSSING, seg, other, v);
@@ -336,12 +442,14 @@ static int find_wedge(struct cdt *c, int a, int b, const double line[4], int *cr
         if (u != MESH_INFINITE && w != MESH_INFINITE) {
             const double *pu = mesh_point(m, u), *pw = mesh_point(m, w);
             double ou = pred_orient2d(pa, pb, pu), ow = pred_orient2d(pa, pb, pw);
-            if (u == b || ((ou == 0 || on_segment_line(line, pu)) && same_direction(pa, pb, pu))) {
+            if (u == b || ((ou == 0 || on_segment_line(line, pu)) && same_direction(pa, pb, pu)) ||
+                (near_segment(pa, pb, pu, ou) && ahead_on_line(line, pa, pu))) {
                 *along = 3 * t + mesh_prev(corner); /* edge a-u */
                 *along_v = u;
                 return CDT_OK;
             }
-            if (w == b || ((ow == 0 || on_segment_line(line, pw)) && same_direction(pa, pb, pw))) {
+            if (w == b || ((ow == 0 || on_segment_line(line, pw)) && same_direction(pa, pb, pw)) ||
+                (near_segment(pa, pb, pw, ow) && ahead_on_line(line, pa, pw))) {
                 *along = 3 * t + mesh_next(corner); /* edge w-a */
                 *along_v = w;
                 return CDT_OK;
@@ -369,6 +477,27 @@ static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[
         int cross, along, along_v;
         if (find_wedge(c, a, b, line, &cross, &along, &along_v) != CDT_OK)
             return CDT_FAILED;
+        if (along == MESH_NONE || along_v != b)
+            ;
+        else
+            for (int k = 0; k < 2; k++) {
+                /* edge a-b there already, a vertex within rounding of it
+                 * beside it (the two made a sliver): go through that vertex */
+                int sl = k ? m->tn[along] : along, t = slot_tri(sl), i = slot_corner(sl);
+                int z = m->tv[3 * t + i];
+                if (z == MESH_INFINITE || mesh_is_ghost(m, t))
+                    continue;
+                const double *pz = mesh_point(m, z);
+                if (near_segment(pa, pb, pz, pred_orient2d(pa, pb, pz)) &&
+                    ahead_on_line(line, pa, pz)) {
+                    /* edge a-z: the slot opposite the corner that is not a or z */
+                    for (int j = 0; j < 3; j++)
+                        if (m->tv[3 * t + j] != a && m->tv[3 * t + j] != z)
+                            along = 3 * t + j;
+                    along_v = z;
+                    break;
+                }
+            }
         if (along != MESH_NONE) {
             if (along_v != b)
                 event(c, CDT_THROUGH, seg, MESH_NONE, along_v);
@@ -410,7 +539,8 @@ static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[
                 break;
             }
             double oz = pred_orient2d(pa, pb, mesh_point(m, z));
-            if (oz == 0 || on_segment_line(line, mesh_point(m, z))) {
+            if (oz == 0 || on_segment_line(line, mesh_point(m, z)) ||
+                near_segment(pa, pb, mesh_point(m, z), oz)) {
                 end = z;
                 event(c, CDT_THROUGH, seg, MESH_NONE, z);
                 break;
@@ -426,6 +556,8 @@ static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[
             }
         }
         if (split_slot != MESH_NONE) {
+            /* the walk removed nothing: spikes it cut off are still in */
+            c->nloose = 0;
             int v, r = split_crossing(c, a, b, split_slot, seg, line, &v);
             if (r != CDT_OK)
                 return r;
@@ -632,8 +764,12 @@ int cdt_carve_exterior(struct cdt *c)
 
 int cdt_flood(struct cdt *c, const double *p, int region)
 {
+    return cdt_flood_at(c, locate(c->m, p, c->s), p, region);
+}
+
+int cdt_flood_at(struct cdt *c, int t, const double *p, int region)
+{
     struct mesh *m = c->m;
-    int t = locate(m, p, c->s);
     if (mesh_is_ghost(m, t) || m->treg[t] == MESH_OUTSIDE)
         return CDT_NOT_IN_DOMAIN;
     /* On an edge of t: refuse if that edge is a segment. */

@@ -43,6 +43,11 @@ struct cdt {
     int *loose, nloose, loose_cap;  /* vertices cut off as spikes */
     unsigned long long *map_keys;
     int *map_vals, map_cap;
+    int *map_used, map_nused;       /* the entries filled, to clear them */
+    /* after CDT_FAILED: the crossing that could not be placed (fail_other
+     * MESH_NONE if the failure was elsewhere), for the message */
+    int fail_other;
+    double fail_xy[2];
 };
 
 void cdt_init(struct cdt *c, struct mesh *m, struct insert_scratch *s,
@@ -74,5 +79,7 @@ int cdt_split_segment(struct cdt *c, int a, int b, int seg);
  */
 int cdt_carve_exterior(struct cdt *c);
 int cdt_flood(struct cdt *c, const double *p, int region);
+/* The same with t, the triangle locate() gives for p, found beforehand. */
+int cdt_flood_at(struct cdt *c, int t, const double *p, int region);
 
 #endif

@@ -20,15 +20,10 @@
 #include "run.h"
 
 #include "alloc.h"
+#include "scale.h"
 
 #include <math.h>
 #include <string.h>
-
-static int in_domain(const struct mesh *m, int t)
-{
-    return !mesh_is_dead(m, t) && !mesh_is_ghost(m, t) &&
-           (!m->treg || m->treg[t] != MESH_OUTSIDE);
-}
 
 /* Which constraints are written as segments (run.h): the input's, and the
  * boundary constraint (number nseg) when it is the convex hull of -c. */
@@ -126,13 +121,13 @@ enum gdr_status export_mesh(struct run *r, struct gdr_mesh *out,
 
     int ntri = 0;
     for (int t = 0; t < m->ntris; t++) {
-        tri_id[t] = in_domain(m, t) ? ntri++ : -1;
+        tri_id[t] = mesh_in_domain(m, t) ? ntri++ : -1;
         if (tri_id[t] < 0)
             continue;
         for (int i = 0; i < 3; i++) {
             flags[num[m->tv[3 * t + i]]] |= 1;
             int nt = slot_tri(m->tn[3 * t + i]);
-            if (!in_domain(m, nt)) {
+            if (!mesh_in_domain(m, nt)) {
                 flags[num[m->tv[3 * t + mesh_next(i)]]] |= 2;
                 flags[num[m->tv[3 * t + mesh_prev(i)]]] |= 2;
             }
@@ -156,8 +151,7 @@ enum gdr_status export_mesh(struct run *r, struct gdr_mesh *out,
         int j = num[v];
         if (j < n)
             continue;
-        xy[2 * (size_t)j] = ldexp(m->xy[2 * (size_t)v], r->exponent);
-        xy[2 * (size_t)j + 1] = ldexp(m->xy[2 * (size_t)v + 1], r->exponent);
+        scale_back(m->xy + 2 * (size_t)v, 2, r->exponent, xy + 2 * (size_t)j);
         mk[j] = 0;
         if (na)
             memset(attr + (size_t)j * na, 0, sizeof(double) * (size_t)na);
@@ -190,10 +184,10 @@ enum gdr_status export_mesh(struct run *r, struct gdr_mesh *out,
                 continue;
             for (int i = 0; i < 3; i++) {
                 int sl = 3 * t + i, seg = m->tseg[sl], nt = slot_tri(m->tn[sl]);
-                if (!is_segment(m, sl, nseg, hull) || !(in_domain(m, t) || in_domain(m, nt)))
+                if (!is_segment(m, sl, nseg, hull) || !(mesh_in_domain(m, t) || mesh_in_domain(m, nt)))
                     continue;
                 /* once per edge: from the domain side, the lower triangle */
-                if (!in_domain(m, t) || (in_domain(m, nt) && nt < t))
+                if (!mesh_in_domain(m, t) || (mesh_in_domain(m, nt) && nt < t))
                     continue;
                 sub[nsub++] = (struct subseg){sl, seg};
                 count[seg]++;

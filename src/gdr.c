@@ -13,6 +13,7 @@
 #include "alloc.h"
 #include "cdt.h"
 #include "delaunay.h"
+#include "geom.h"
 #include "insert.h"
 #include "mesh.h"
 #include "place.h"
@@ -20,6 +21,7 @@
 #include "refine.h"
 #include "run.h"
 #include "scale.h"
+#include "selection.h"
 #include "zone.h"
 
 #include <math.h>
@@ -29,30 +31,7 @@
 #include <string.h>
 #include <time.h>
 
-enum gdr_status run_fail(struct gdr_error *err, enum gdr_status status,
-                         const char *fmt, ...)
-{
-    if (err) {
-        va_list ap;
-        va_start(ap, fmt);
-        err->status = status;
-        vsnprintf(err->message, sizeof err->message, fmt, ap);
-        va_end(ap);
-    }
-    return status;
-}
-
-static void note(const struct gdr_options *opts, const char *fmt, ...)
-{
-    if (!opts->message)
-        return;
-    char buf[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    opts->message(opts->message_context, buf);
-}
+const char *gdr_version(void) { return GDR_VERSION; }
 
 static double seconds_now(void)
 {
@@ -94,7 +73,7 @@ static void on_duplicate(void *context, int dup, int kept)
     }
     r->duplicates++;
     r->alias[orig[dup]] = kept;
-    note(r->opts, "vertex %d duplicates vertex %d; ignored",
+    warn_add(&r->warn, WARN_DUPLICATE_VERTEX, 0, "vertex %d duplicates vertex %d; ignored",
          orig[dup] + r->in->first_index, orig[kept] + r->in->first_index);
 }
 
@@ -151,50 +130,119 @@ static enum gdr_status unsupported(const struct gdr_options *o,
  * The selection parameters (Section 3 of the paper).  With rho = 1/(2 sin
  * theta), the proof holds for rho >= sqrt 2 (theta <= 20.70 degrees) and
  *   (3.1) sqrt2/rho <= delta2 <= 1,   (3.2) sqrt2/(rho delta2) <= delta1 <= 1.
- * Defaults: delta2 = delta1 = sqrt(sqrt2/rho), the one choice that meets
- * both lower bounds with equality in their product, so that neither region
- * collapses to its centre.  Above 20.70 degrees there is no proof; the
+ * Defaults: selection_defaults() (selection.c; the manual's SELECTION
+ * REGIONS says why).  Above 20.70 degrees there is no proof; the
  * defaults are 1 (circumcentre and midpoint regions), given values are used
  * as they are, and proposals are not confined to the regions.
  */
-static enum gdr_status selection_parameters(struct run *r, struct gdr_error *err)
+static enum gdr_status selection_parameters(const struct gdr_options *o,
+                                            struct refine_params *P, struct gdr_error *err)
 {
-    const struct gdr_options *o = r->opts;
-    r->theory = 0;
-    r->delta2 = r->delta1 = 1;
-    if (!o->quality || o->min_angle <= 0) {
-        if (o->deltas_given)
-            r->delta2 = o->delta2, r->delta1 = o->delta1 > 0 ? o->delta1 : 1;
-        return GDR_OK;
-    }
-    double rho = 1 / (2 * sin(o->min_angle * (3.14159265358979323846 / 180)));
-    r->theory = rho >= sqrt(2.0);
-    if (!r->theory) {
-        /* no proof here; stats.theory says so, and the CLI tells the user */
-        if (o->deltas_given)
-            r->delta2 = o->delta2, r->delta1 = o->delta1 > 0 ? o->delta1 : 1;
+    P->theory = 0;
+    P->delta2 = P->delta1 = 1;
+    double rho = P->rho;
+    P->theory = o->quality && o->min_angle > 0 && rho >= sqrt(2.0);
+    if (!P->theory) {
+        /* no proof here (or no angle bound); stats.theory says so, and the
+         * CLI tells the user.  The regions must still be regions: radius
+         * r (1 - delta2) and half-width (1 - delta1) / 2 not negative. */
+        if (o->deltas_given) {
+            if (!(o->delta2 >= 0 && o->delta2 <= 1) || !(o->delta1 >= 0 && o->delta1 <= 1))
+                return o->delta1 > 0
+                    ? run_fail(err, GDR_ERR_USAGE, "-d%g,%g: the selection parameters "
+                               "delta2 and delta1 must lie in [0, 1]", o->delta2, o->delta1)
+                    : run_fail(err, GDR_ERR_USAGE, "-d%g: the selection circle parameter "
+                               "delta2 must lie in [0, 1]", o->delta2);
+            P->delta2 = o->delta2, P->delta1 = o->delta1 > 0 ? o->delta1 : 1;
+        }
         return GDR_OK;
     }
     double lo2 = sqrt(2.0) / rho;
     if (!o->deltas_given) {
-        r->delta2 = r->delta1 = sqrt(lo2);
+        selection_defaults(P->theta, &P->delta2, &P->delta1);
         return GDR_OK;
     }
-    r->delta2 = o->delta2;
-    if (!(r->delta2 >= lo2 && r->delta2 <= 1))
+    P->delta2 = o->delta2;
+    if (!(P->delta2 >= lo2 && P->delta2 <= 1))
         return run_fail(err, GDR_ERR_USAGE,
                         "-d%g: for -q%g the selection circle parameter delta2 must lie "
                         "in [%.6g, 1] (condition 3.1: sqrt(2)/rho <= delta2 <= 1, "
                         "rho = 1/(2 sin %g) = %.6g)", o->delta2, o->min_angle, lo2,
                         o->min_angle, rho);
-    double lo1 = sqrt(2.0) / (rho * r->delta2);
-    r->delta1 = o->delta1 > 0 ? o->delta1 : (lo1 < 1 ? lo1 : 1);
-    if (!(r->delta1 >= lo1 * (1 - 1e-12) && r->delta1 <= 1))
+    double lo1 = sqrt(2.0) / (rho * P->delta2);
+    P->delta1 = o->delta1 > 0 ? o->delta1 : (lo1 < 1 ? lo1 : 1);
+    if (!(P->delta1 >= lo1 * (1 - 1e-12) && P->delta1 <= 1))
         return run_fail(err, GDR_ERR_USAGE,
                         "-d%g,%g: for -q%g and delta2 = %g the selection interval "
                         "parameter delta1 must lie in [%.6g, 1] (condition 3.2: "
                         "sqrt(2)/(rho delta2) <= delta1 <= 1)", o->delta2, o->delta1,
-                        o->min_angle, r->delta2, lo1);
+                        o->min_angle, P->delta2, lo1);
+    return GDR_OK;
+}
+
+/*
+ * Everything refinement reads (refine.h), once: the angle bound in the
+ * forms refinement uses, the selection parameters, the scaled area bounds,
+ * the caps, the strategy and the callbacks.  P is zeroed first; free it
+ * with refine_params_free() whatever this returns.
+ */
+static enum gdr_status refine_parameters(struct run *r, struct refine_params *P,
+                                         struct gdr_error *err)
+{
+    const struct gdr_options *o = r->opts;
+    const struct gdr_input *in = r->in;
+    memset(P, 0, sizeof *P);
+    P->region = o->region;
+    /* -D needs every diametral circle empty */
+    P->lazy = !o->conforming_delaunay;
+    P->offcentre_cot = INFINITY; /* no angle bound: off-centres are circumcentres */
+    if (o->quality && o->min_angle > 0) {
+        P->theta_degrees = o->min_angle;
+        P->theta = o->min_angle * (GEOM_PI / 180);
+        double s = sin(P->theta);
+        P->sin2_theta = s * s;
+        P->rho = 1 / (2 * s);
+        P->offcentre_cot = cos(P->theta / 2) / sin(P->theta / 2);
+    }
+    enum gdr_status st = selection_parameters(o, P, err);
+    if (st != GDR_OK)
+        return st;
+    P->lens = o->conforming_delaunay ? 0 : o->encroach_lens;
+    P->no_steiner = o->no_steiner_boundary;
+    if (o->area_limit && o->max_area > 0)
+        P->area_bound = ldexp(o->max_area, -2 * r->exponent);
+    if (o->area_from_input) {
+        /* bare -a: regional bounds, or per previous triangle with -r */
+        int nreg = o->refine ? in->ntriangles : in->nregions;
+        P->nregion_area = nreg + 1;
+        P->region_area = gdr_calloc((size_t)nreg + 1, sizeof(double));
+        if (!P->region_area)
+            return run_fail(err, GDR_ERR_NOMEM, "out of memory");
+        for (int k = 0; k < nreg; k++) {
+            double a = o->refine ? (in->triangle_areas ? in->triangle_areas[k] : -1)
+                                 : in->regions[4 * (size_t)k + 3];
+            P->region_area[k + 1] = a > 0 ? ldexp(a, -2 * r->exponent) : 0;
+        }
+    }
+    P->max_steiner = o->max_steiner >= 0 ? o->max_steiner : REFINE_UNLIMITED;
+    P->max_triangles = o->max_triangles >= 0 ? o->max_triangles : REFINE_UNLIMITED;
+    /* the strategy: the program's, -Mz's (zone.c), or a row of place_table */
+    P->custom = o->custom_strategy;
+    if (!P->custom && o->strategy == 'z') {
+        if (zone_strategy(o->zone, &P->zone) != 0)
+            return run_fail(err, GDR_ERR_USAGE, "%s", ZONE_NEEDED);
+        P->custom = &P->zone;
+    }
+    P->strategy = place_find(o->strategy && o->strategy != '@' && o->strategy != 'z'
+                             ? o->strategy : 'o');
+    if (!P->strategy)
+        return run_fail(err, GDR_ERR_USAGE, "unknown placement strategy -M%c", o->strategy);
+    P->rng_seed = 0x5DEECE66Dull ^ (uint64_t)o->seed;
+    P->warn = &r->warn;
+    P->progress = o->progress;
+    P->progress_context = o->progress_context;
+    if (o->user_test && o->user_test_fn)
+        P->user_test = o->user_test_fn, P->user_test_context = o->user_test_context;
     return GDR_OK;
 }
 
@@ -205,7 +253,8 @@ static void on_cdt_event(void *context, enum cdt_event what, int seg, int other,
     struct run *r = context;
     int base = r->in->first_index;
     if (what == CDT_CROSSING) {
-        note(r->opts, "segments %d and %d cross; a vertex was inserted at their "
+        warn_add(&r->warn, WARN_CROSSING, 0,
+                 "segments %d and %d cross; a vertex was inserted at their "
                       "intersection (%.17g, %.17g)", other + base, seg + base,
              ldexp(r->mesh.xy[2 * (size_t)v], r->exponent),
              ldexp(r->mesh.xy[2 * (size_t)v + 1], r->exponent));
@@ -213,7 +262,8 @@ static void on_cdt_event(void *context, enum cdt_event what, int seg, int other,
         if (r->last_overlap[0] == other && r->last_overlap[1] == seg)
             return;
         r->last_overlap[0] = other, r->last_overlap[1] = seg;
-        note(r->opts, "segment %d overlaps segment %d; the shared part is kept once, "
+        warn_add(&r->warn, WARN_OVERLAP, 0,
+                 "segment %d overlaps segment %d; the shared part is kept once, "
                       "with segment %d's marker", seg + base, other + base, other + base);
     }
 }
@@ -229,6 +279,51 @@ static int seg_key_cmp(const void *pa, const void *pb)
     if (a->key != b->key)
         return a->key < b->key ? -1 : 1;
     return a->index - b->index;
+}
+
+/* Sort keys[0..n-1] by (key, index), as seg_key_cmp orders them.  The keys
+ * arrive in index order, so a stable radix sort by key alone gives that
+ * order: 16-bit digits, a pass skipped when every key has the same digit
+ * (the top bits of both vertex numbers).  -r sorts three keys per triangle:
+ * glibc's qsort was 17% of a -r run of 6.6e4 triangles.  qsort for short
+ * lists, and when the buffers cannot be had. */
+static void sort_seg_keys(struct seg_key *keys, size_t n)
+{
+    /* below a few thousand keys the digit counts would cost more than qsort */
+    struct seg_key *tmp = n >= 4096 ? gdr_malloc_array(n, sizeof *tmp) : NULL;
+    if (!tmp) {
+        qsort(keys, n, sizeof *keys, seg_key_cmp);
+        return;
+    }
+    static const size_t radix = 1u << 16;
+    size_t *count = gdr_malloc_array(radix, sizeof *count);
+    if (!count) {
+        gdr_free(tmp);
+        qsort(keys, n, sizeof *keys, seg_key_cmp);
+        return;
+    }
+    struct seg_key *from = keys, *to = tmp;
+    for (int shift = 0; shift < 64; shift += 16) {
+        memset(count, 0, radix * sizeof *count);
+        for (size_t i = 0; i < n; i++)
+            count[(from[i].key >> shift) & (radix - 1)]++;
+        if (count[(from[0].key >> shift) & (radix - 1)] == n)
+            continue; /* one digit for all: nothing to do */
+        for (size_t d = 0, sum = 0; d < radix; d++) {
+            size_t c = count[d];
+            count[d] = sum;
+            sum += c;
+        }
+        for (size_t i = 0; i < n; i++)
+            to[count[(from[i].key >> shift) & (radix - 1)]++] = from[i];
+        struct seg_key *w = from;
+        from = to;
+        to = w;
+    }
+    if (from != keys)
+        memcpy(keys, from, n * sizeof *keys);
+    gdr_free(count);
+    gdr_free(tmp);
 }
 
 /* A point given in input coordinates (hole, region), scaled like the
@@ -276,13 +371,19 @@ static enum gdr_status insert_constraints(struct run *r, const int *vmap,
                           (a < 0 || a >= n ? a : b) + base, base, n - 1 + base);
             break;
         }
+        int self = a == b;
         a = vmap[a], b = vmap[b];
         unsigned lo = (unsigned)(a < b ? a : b), hi = (unsigned)(a < b ? b : a);
         keys[k] = (struct seg_key){((unsigned long long)lo << 32) | hi, k};
         if (a == b) {
             skip[k] = 1;
-            if (k < ns)
-                note(opts, "segment %d has zero length (its endpoints coincide); "
+            if (k < ns && self)
+                warn_add(&r->warn, WARN_ZERO_SEGMENT, 0,
+                         "segment %d joins vertex %d to itself; ignored", k + base,
+                         END(k, 0) + base);
+            else if (k < ns)
+                warn_add(&r->warn, WARN_ZERO_SEGMENT, 0,
+                         "segment %d has zero length (its endpoints coincide); "
                            "ignored", k + base);
             else
                 st = run_fail(err, GDR_ERR_INPUT, "triangle %d has two corners at "
@@ -290,7 +391,7 @@ static enum gdr_status insert_constraints(struct run *r, const int *vmap,
         }
     }
     if (st == GDR_OK) {
-        qsort(keys, (size_t)(ns + ne), sizeof *keys, seg_key_cmp);
+        sort_seg_keys(keys, (size_t)(ns + ne));
         for (int k = 1; k < ns + ne; k++) {
             if (keys[k].key != keys[k - 1].key || skip[keys[k].index])
                 continue;
@@ -299,7 +400,7 @@ static enum gdr_status insert_constraints(struct run *r, const int *vmap,
                 first--;
             skip[keys[k].index] = 1;
             if (keys[k].index < ns)
-                note(opts, "segment %d duplicates segment %d; ignored",
+                warn_add(&r->warn, WARN_DUPLICATE_SEGMENT, 0, "segment %d duplicates segment %d; ignored",
                      keys[k].index + base, keys[first].index + base);
         }
     }
@@ -322,11 +423,18 @@ static enum gdr_status insert_constraints(struct run *r, const int *vmap,
                   : cdt_insert_segment(&r->cdt, vmap[a], vmap[b], k);
         if (res == CDT_NOMEM)
             st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
-        else if (res != CDT_OK)
+        else if (res != CDT_OK && r->cdt.fail_other != MESH_NONE)
             st = run_fail(err, GDR_ERR_INPUT,
-                          "segment %d could not be recovered: it crosses another "
-                          "segment too close to a vertex for double precision",
-                          k + base);
+                          "segment %d could not be recovered: its crossing with segment "
+                          "%d, rounded to (%.17g, %.17g), lies on a third segment or "
+                          "outside the mesh, closer than double precision resolves",
+                          k + base, r->cdt.fail_other + base,
+                          ldexp(r->cdt.fail_xy[0], r->exponent),
+                          ldexp(r->cdt.fail_xy[1], r->exponent));
+        else if (res != CDT_OK)
+            st = run_fail(err, GDR_ERR_INTERNAL,
+                          "segment %d could not be recovered (internal error, please "
+                          "report)", k + base);
     }
     gdr_free(keys), gdr_free(skip);
     return st;
@@ -406,14 +514,16 @@ static enum gdr_status keep_previous_triangles(struct run *r, const int *vmap,
     return GDR_OK;
 }
 
+static enum gdr_status carve(struct run *r, int boundary_id, struct gdr_error *err);
+
 /* Recover the segments, carve holes and the exterior, spread regions. */
 static enum gdr_status build_pslg(struct run *r, struct gdr_error *err)
 {
     const struct gdr_input *in = r->in;
     const struct gdr_options *opts = r->opts;
     struct mesh *m = &r->mesh;
-    int n = in->npoints, base = in->first_index;
-    if (mesh_enable_segments(m))
+    int n = in->npoints;
+    if (mesh_enable_segments(m) || mesh_enable_vertex_hints(m))
         return run_fail(err, GDR_ERR_NOMEM, "out of memory");
     cdt_init(&r->cdt, m, &r->scratch, on_cdt_event, r);
     r->last_overlap[0] = r->last_overlap[1] = -1;
@@ -454,6 +564,52 @@ static enum gdr_status build_pslg(struct run *r, struct gdr_error *err)
         }
         return GDR_OK;
     }
+    double t_carve = seconds_now();
+    st = carve(r, boundary_id, err);
+    r->seconds_carve = seconds_now() - t_carve;
+    return st;
+}
+
+/* The triangle holding each of n seed points (hole or region, `stride`
+ * doubles apart, input coordinates) into tri[].  Walking to each from the
+ * last change in the mesh made carving O(n) per seed (10^5 holes: most of
+ * the CDT's time); the seeds are located in an order along a space-filling
+ * curve instead, each walk starting at the previous seed's triangle.
+ * Flooding changes no triangle, so the answers stay valid.  Returns 0 or
+ * -1 (out of memory). */
+static int locate_seeds(struct run *r, const double *pts, int stride, int n, int *tri)
+{
+    struct mesh *m = &r->mesh;
+    double *xy = gdr_malloc_array((size_t)n + 1, 2 * sizeof(double));
+    int *order = gdr_malloc_array((size_t)n + 1, sizeof(int));
+    if (!xy || !order) {
+        gdr_free(xy), gdr_free(order);
+        return -1;
+    }
+    for (int k = 0; k < n; k++)
+        scaled_point(r, pts + (size_t)stride * k, xy + 2 * (size_t)k);
+    if (delaunay_order(xy, n, order)) {
+        gdr_free(xy), gdr_free(order);
+        return -1;
+    }
+    int last = m->last;
+    for (int i = 0; i < n; i++) {
+        int k = order[i];
+        tri[k] = locate(m, xy + 2 * (size_t)k, &r->scratch);
+        m->last = tri[k];
+    }
+    m->last = last;
+    gdr_free(xy), gdr_free(order);
+    return 0;
+}
+
+/* Carve holes and the exterior, spread regions. */
+static enum gdr_status carve(struct run *r, int boundary_id, struct gdr_error *err)
+{
+    const struct gdr_input *in = r->in;
+    const struct gdr_options *opts = r->opts;
+    struct mesh *m = &r->mesh;
+    int base = in->first_index;
     if (opts->convex_hull || !opts->poly) {
         /* -c: the convex hull becomes a segment (Triangle writes it so);
          * a vertex set's domain is its hull, which refinement must keep. */
@@ -465,32 +621,43 @@ static enum gdr_status build_pslg(struct run *r, struct gdr_error *err)
 
     if (opts->poly && !opts->convex_hull && cdt_carve_exterior(&r->cdt) < 0)
         return run_fail(err, GDR_ERR_NOMEM, "out of memory");
-    for (int h = 0; h < in->nholes && !opts->ignore_holes; h++) {
+    int nholes = opts->ignore_holes ? 0 : in->nholes;
+    int nseeds = nholes > in->nregions ? nholes : in->nregions;
+    int *tri = gdr_malloc_array((size_t)nseeds + 1, sizeof(int));
+    if (!tri || locate_seeds(r, in->holes, 2, nholes, tri)) {
+        gdr_free(tri);
+        return run_fail(err, GDR_ERR_NOMEM, "out of memory");
+    }
+    enum gdr_status st = GDR_OK;
+    for (int h = 0; h < nholes && st == GDR_OK; h++) {
         double p[2];
         scaled_point(r, in->holes + 2 * (size_t)h, p);
-        int res = cdt_flood(&r->cdt, p, MESH_OUTSIDE);
+        int res = cdt_flood_at(&r->cdt, tri[h], p, MESH_OUTSIDE);
         if (res == CDT_NOMEM)
-            return run_fail(err, GDR_ERR_NOMEM, "out of memory");
-        if (res == CDT_NOT_IN_DOMAIN)
-            note(opts, "hole %d at (%.17g, %.17g) is outside the domain or inside "
+            st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
+        else if (res == CDT_NOT_IN_DOMAIN)
+            warn_add(&r->warn, WARN_HOLE, 0, "hole %d at (%.17g, %.17g) is outside the domain or inside "
                        "another hole; ignored", h + base, in->holes[2 * h], in->holes[2 * h + 1]);
         else if (res == CDT_ON_SEGMENT)
-            note(opts, "hole %d at (%.17g, %.17g) lies on a segment; ignored", h + base,
+            warn_add(&r->warn, WARN_HOLE, 0, "hole %d at (%.17g, %.17g) lies on a segment; ignored", h + base,
                  in->holes[2 * h], in->holes[2 * h + 1]);
     }
-    for (int k = 0; k < in->nregions; k++) {
+    if (st == GDR_OK && locate_seeds(r, in->regions, 4, in->nregions, tri))
+        st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
+    for (int k = 0; k < in->nregions && st == GDR_OK; k++) {
         double p[2];
         scaled_point(r, in->regions + 4 * (size_t)k, p);
-        int res = cdt_flood(&r->cdt, p, k + 1);
+        int res = cdt_flood_at(&r->cdt, tri[k], p, k + 1);
         if (res == CDT_NOMEM)
-            return run_fail(err, GDR_ERR_NOMEM, "out of memory");
-        if (res < 0)
-            note(opts, "region %d at (%.17g, %.17g) is %s; ignored", k + base,
+            st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
+        else if (res < 0)
+            warn_add(&r->warn, WARN_REGION, 0, "region %d at (%.17g, %.17g) is %s; ignored", k + base,
                  in->regions[4 * k], in->regions[4 * k + 1],
                  res == CDT_NOT_IN_DOMAIN ? "outside the domain or in a hole"
                                           : "on a segment");
     }
-    return GDR_OK;
+    gdr_free(tri);
+    return st;
 }
 
 /* ---- the pipeline ----------------------------------------------------- */
@@ -523,7 +690,7 @@ enum gdr_status gdr_triangulate(const struct gdr_options *opts,
     memset(&r, 0, sizeof r);
     r.opts = opts;
     r.in = in;
-    r.lens = opts->encroach_lens;
+    warn_init(&r.warn, opts->message, opts->message_context, opts->verbose > 0);
     insert_scratch_init(&r.scratch);
     double *xy = NULL;
     int *order = NULL, *used = NULL;
@@ -584,20 +751,26 @@ enum gdr_status gdr_triangulate(const struct gdr_options *opts,
     double t_pslg = seconds_now(), t_refine = t_pslg, t_refined = t_pslg;
     struct gdr_stats rstats;
     memset(&rstats, 0, sizeof rstats);
+    struct refine_params params;
+    memset(&params, 0, sizeof params);
     if (st == GDR_OK && refining)
-        st = selection_parameters(&r, err);
+        st = refine_parameters(&r, &params, err);
     if (st == GDR_OK && (opts->poly || opts->refine || refining)) {
         if (opts->progress)
             opts->progress(opts->progress_context, "segments", (long)r.mesh.nlive, 0);
         st = build_pslg(&r, err);
     }
+    t_refine = t_refined = seconds_now(); /* -p alone: segments end here */
     if (st == GDR_OK && refining) {
         t_refine = seconds_now();
-        st = refine_mesh(&r, &rstats, err);
+        st = refine_mesh(&r, &params, &rstats, err);
         t_refined = seconds_now();
     }
+    double t_export = seconds_now();
     if (st == GDR_OK)
         st = export_mesh(&r, out, err);
+    long nsteiner_cdt = r.cdt.nsteiner;
+    double t_exported = seconds_now();
     rstats.crossings = r.cdt.nsteiner - r.cdt.nsplits;
     rstats.segment_splits = r.cdt.nsplits;
     cdt_free(&r.cdt);
@@ -606,19 +779,27 @@ enum gdr_status gdr_triangulate(const struct gdr_options *opts,
     gdr_free(r.alias);
     gdr_free(r.vtype);
     gdr_free(r.vattr);
-    if (st != GDR_OK)
+    warn_flush(&r.warn);
+    if (st != GDR_OK) {
+        refine_params_free(&params);
         return st;
+    }
     rstats.strategy = opts->custom_strategy ? '@' : opts->strategy ? opts->strategy : 'o';
-    rstats.theory = r.theory;
-    rstats.delta2 = r.delta2;
-    rstats.delta1 = r.delta1;
+    rstats.theory = params.theory;
+    rstats.delta2 = params.delta2;
+    rstats.delta1 = params.delta1;
+    rstats.region = params.region;
+    refine_params_free(&params);
     rstats.duplicates = r.duplicates;
-    /* -o2 midpoint nodes (one per edge, numbered last) are no Steiner points */
-    int nvertices = out->npoints - (out->corners == 6 ? out->nedges : 0);
-    rstats.steiner_points = nvertices > n ? nvertices - n : 0;
+    /* counted where they are made: segment crossings and -s splits (cdt.c),
+     * then refinement's (refine.c); -j's unused input vertices and -o2's
+     * midpoint nodes are none of them */
+    rstats.steiner_points += nsteiner_cdt;
     rstats.seconds_construct = t_built - t_build;
     rstats.seconds_segments = t_refine - t_pslg;
     rstats.seconds_refine = t_refined - t_refine;
+    rstats.seconds_carve = r.seconds_carve;
+    rstats.seconds_export = t_exported - t_export;
     out->stats = rstats;
     out->stats.seconds_total = seconds_now() - t_start;
     return GDR_OK;

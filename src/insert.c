@@ -271,6 +271,7 @@ int insert_commit(struct mesh *m, int v, struct insert_scratch *s)
             opp_a = 0, opp_b = 1, opp_p = 2;
         }
         mesh_link(m, 3 * t + opp_p, s->boundary[4 * k + 2]);
+        mesh_set_hint(m, a, t); /* every boundary vertex is one edge's a */
         if (m->tseg) {
             m->tseg[3 * t + opp_p] = m->tseg[s->boundary[4 * k + 2]];
             m->tseg[3 * t + opp_a] = m->tseg[3 * t + opp_b] = MESH_NONE;
@@ -288,6 +289,7 @@ int insert_commit(struct mesh *m, int v, struct insert_scratch *s)
             m->last = t;
     }
     mesh_link(m, prev_opp_a, first_opp_b);
+    mesh_set_hint(m, v, slot_tri(prev_opp_a));
     for (int k = 0; k < nhalves; k++)
         mesh_set_segment(m, halves[k], split_seg);
     s->ncreated = nbnd;
@@ -342,6 +344,9 @@ static int triangle_with_corner(const struct mesh *m, int t, int a, int *corner)
 
 int insert_triangle_at(const struct mesh *m, struct insert_scratch *s, int a, int *corner)
 {
+    int t = mesh_vertex_hint(m, a, corner);
+    if (t != MESH_NONE)
+        return t;
     return triangle_with_corner(m, locate(m, mesh_point(m, a), s), a, corner);
 }
 
@@ -351,11 +356,14 @@ int insert_find_edge(const struct mesh *m, struct insert_scratch *s, int a, int 
     int t = insert_triangle_at(m, s, a, &corner);
     if (t == MESH_NONE)
         return MESH_NONE;
-    /* Rotate around a; every triangle around it is met once. */
+    /* Rotate around a; every triangle around it is met once.  Of the edge's
+     * two slots, the one where it runs b->a is returned, wherever the
+     * rotation starts: callers start cavities there, so the mesh's numbering
+     * must not depend on which triangle around a was found first. */
     for (int start = t, guard = 0; guard <= m->ntris; guard++) {
         const int *tv = m->tv + 3 * t;
         if (tv[mesh_next(corner)] == b)
-            return 3 * t + mesh_prev(corner);
+            return m->tn[3 * t + mesh_prev(corner)];
         if (tv[mesh_prev(corner)] == b)
             return 3 * t + mesh_next(corner);
         int sl = m->tn[3 * t + mesh_next(corner)];
@@ -378,6 +386,36 @@ static void local_edge(const struct mesh *m, struct insert_scratch *s, int k, in
     s->boundary[4 * k + 1] = m->tv[3 * t + mesh_prev(i)];
     s->boundary[4 * k + 2] = m->tn[sl];
     s->boundary[4 * k + 3] = m->treg ? m->treg[t] : 0;
+}
+
+static int lawson_from(struct mesh *m, int v, struct insert_scratch *s);
+
+/*
+ * A boundary segment a-b whose exterior neighbour is a sliver thinner than
+ * the rounding of v (three input vertices nearly on one line: the sliver's
+ * far apex beside the segment's line) cannot be split at v: one of the
+ * sliver's two halves would be inverted, at every nearby parameter.  v lies
+ * strictly inside t0, a few rounding units off a-b: t0 alone becomes three
+ * triangles, the segment becomes a-v-b (within rounding of its line), and
+ * the thin triangle a-b-v joins the exterior, glued to the sliver.
+ */
+static int split_beside(struct mesh *m, int v, int t0, int edge, struct insert_scratch *s)
+{
+    int sl = 3 * t0 + edge, seg = m->tseg[sl], outside = m->treg[slot_tri(m->tn[sl])];
+    s->split = MESH_NONE;
+    s->ncav = 1, s->nbnd = 3;
+    s->cavity[0] = t0;
+    for (int k = 0; k < 3; k++) /* the segment edge first, then in turn */
+        local_edge(m, s, k, 3 * t0 + (edge + k) % 3);
+    int r = insert_commit(m, v, s);
+    if (r != INSERT_OK)
+        return r;
+    int t = s->cavity[0]; /* on the segment edge: (a, b, v), v in corner 2 */
+    mesh_set_segment(m, 3 * t + 2, MESH_NONE);
+    mesh_set_segment(m, 3 * t + 0, seg); /* b-v */
+    mesh_set_segment(m, 3 * t + 1, seg); /* v-a */
+    m->treg[t] = outside;
+    return lawson_from(m, v, s);
 }
 
 /* Flip the edge at slot e (triangle (p, x, y) with e opposite p, neighbour
@@ -404,6 +442,8 @@ static void flip(struct mesh *m, int e)
     mesh_link(m, 3 * t + 1, 3 * u + 2); /* the new diagonal q-p / p-q */
     mesh_link(m, 3 * u + 0, o_qy);     /* u: edge q-y opposite p */
     mesh_link(m, 3 * u + 1, o_yp);     /* u: edge y-p opposite q */
+    mesh_set_hint(m, x, t);            /* p and q are in both */
+    mesh_set_hint(m, y, u);
     if (m->tseg) {
         m->tseg[3 * t + 0] = s_xq, m->tseg[3 * t + 2] = s_px, m->tseg[3 * t + 1] = MESH_NONE;
         m->tseg[3 * u + 0] = s_qy, m->tseg[3 * u + 1] = s_yp, m->tseg[3 * u + 2] = MESH_NONE;
@@ -517,13 +557,25 @@ int insert_flips(struct mesh *m, int v, int t0, int split, struct insert_scratch
         if (!mesh_is_ghost(m, t1))
             for (int k = 2; k < 4; k++)
                 if (pred_orient2d(mesh_point(m, s->boundary[4 * k]),
-                                  mesh_point(m, s->boundary[4 * k + 1]), p) <= 0)
+                                  mesh_point(m, s->boundary[4 * k + 1]), p) <= 0) {
+                    if (split != MESH_NONE && o[edge] > 0 && m->treg &&
+                        m->treg[t1] == MESH_OUTSIDE)
+                        return split_beside(m, v, t0, edge, s);
                     return INSERT_FAILED;
+                }
     }
     int r = insert_commit(m, v, s);
     if (r != INSERT_OK)
         return r;
+    return lawson_from(m, v, s);
+}
 
+/* After insert_commit of v (s->split set as it was): restore the
+ * constrained Delaunay property by flips, and list the triangles around v
+ * in s->cavity[0..ncreated-1]. */
+static int lawson_from(struct mesh *m, int v, struct insert_scratch *s)
+{
+    int split = s->split;
     /* Lawson: flip every edge opposite v that is not a segment and not
      * locally Delaunay; each flip exposes two more. */
     int top = 0;

@@ -86,7 +86,8 @@ int insert_flips(struct mesh *m, int v, int t0, int split, struct insert_scratch
  * corner index in it; MESH_NONE if a is in no triangle. */
 int insert_triangle_at(const struct mesh *m, struct insert_scratch *s, int a, int *corner);
 
-/* The slot of edge a-b (in a triangle where it runs a->b or b->a), or
+/* The slot of edge a-b in the triangle where it runs b->a (always that
+ * one, so that the answer does not depend on how a was found), or
  * MESH_NONE if a and b are not joined by an edge. */
 int insert_find_edge(const struct mesh *m, struct insert_scratch *s, int a, int b);
 

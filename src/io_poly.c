@@ -20,9 +20,10 @@
  *     consecutively from the vertices' first number (0 or 1).
  *   - A vertex number on a segment or triangle line must name a vertex.
  *     Triangle skips such a segment with a warning; gdr refuses the file,
- *     since a PSLG with a segment missing meshes the wrong domain.  So are
- *     a segment from a vertex to itself and a triangle that uses a vertex
- *     twice.  Indices are stored 0-based.
+ *     since a PSLG with a segment missing meshes the wrong domain.  So is
+ *     a triangle that uses a vertex twice.  A segment from a vertex to
+ *     itself is read; the core ignores it with a warning, as it does one
+ *     between duplicate vertices.  Indices are stored 0-based.
  *   - The holes section is required: Triangle's format lists it as "One
  *     line", the regions section as "Optional line".  A file that ends
  *     before it is refused with a message saying to write "0".
@@ -285,9 +286,6 @@ static enum gdr_status poly_segments(struct io_reader *r, struct gdr_input *in,
                 GDR_OK ||
             (st = poly_vertex_ref(r, r->fields[2], "segment", number, in, &seg[1])) != GDR_OK)
             return st;
-        if (seg[0] == seg[1])
-            return io_reader_fail(r, "segment %ld joins vertex %s to itself", number,
-                                  r->fields[1]);
         if (nmark && (st = io_reader_marker(r, r->fields[3], "segment", number,
                                             &in->segment_markers[k])) != GDR_OK)
             return st;

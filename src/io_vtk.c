@@ -46,6 +46,7 @@
 
 #include "alloc.h"
 #include "gdr.h"
+#include "geom.h"
 #include "io.h"
 
 #define VTK_TRIANGLE 5
@@ -169,7 +170,7 @@ static size_t vtk_count(const struct vtk_job *job, int a)
  * triangle.  Angles by atan2(|cross|, dot): accurate even when tiny. */
 static void vtk_quality(const struct gdr_mesh *m, double *q)
 {
-    const double rad = 180.0 / 3.14159265358979323846;
+    const double rad = 180.0 / GEOM_PI;
     for (int t = 0; t < m->ntriangles; t++) {
         const int *c = m->triangles + (size_t)t * (size_t)m->corners;
         double len[3], minangle = 180.0, shortest;
@@ -178,7 +179,7 @@ static void vtk_quality(const struct gdr_mesh *m, double *q)
             const double *u = m->points + 2 * (size_t)c[(k + 1) % 3];
             const double *v = m->points + 2 * (size_t)c[(k + 2) % 3];
             double ux = u[0] - p[0], uy = u[1] - p[1], vx = v[0] - p[0], vy = v[1] - p[1];
-            double angle = atan2(fabs(ux * vy - uy * vx), ux * vx + uy * vy) * rad;
+            double angle = geom_angle(ux, uy, vx, vy) * rad;
             if (angle < minangle)
                 minangle = angle;
             len[k] = hypot(u[0] - v[0], u[1] - v[1]); /* the edge opposite corner k */
@@ -455,25 +456,4 @@ enum gdr_status gdr_write_vtk(const char *base, const struct gdr_mesh *m,
     }
     gdr_free(job.quality);
     return st;
-}
-
-enum gdr_status gdr_write_vtu(const char *base, const struct gdr_mesh *m,
-                              const struct gdr_options *opts, const char *generated_by,
-                              struct gdr_error *err)
-{
-    return gdr_write_vtk(base, m, opts, GDR_VTK_XML_BINARY, generated_by, err);
-}
-
-enum gdr_status gdr_write_vtu_ascii(const char *base, const struct gdr_mesh *m,
-                                    const struct gdr_options *opts, const char *generated_by,
-                                    struct gdr_error *err)
-{
-    return gdr_write_vtk(base, m, opts, GDR_VTK_XML_ASCII, generated_by, err);
-}
-
-enum gdr_status gdr_write_vtk_legacy(const char *base, const struct gdr_mesh *m,
-                                     const struct gdr_options *opts, const char *generated_by,
-                                     struct gdr_error *err)
-{
-    return gdr_write_vtk(base, m, opts, GDR_VTK_LEGACY, generated_by, err);
 }

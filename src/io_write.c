@@ -592,3 +592,16 @@ enum gdr_status gdr_write_poly(const char *base, const struct gdr_mesh *m,
     }
     return write_finish(&o, generated_by, err);
 }
+
+enum gdr_status gdr_write_stats(const char *name, const struct gdr_mesh *mesh, int ninput,
+                                struct gdr_error *err)
+{
+    struct gdr_quality q;
+    struct io_out o;
+    gdr_quality_compute(mesh, &q);
+    enum gdr_status st = io_out_open(&o, name, "", err);
+    if (st != GDR_OK)
+        return st;
+    gdr_stats_json(mesh, &q, ninput, o.f);
+    return io_out_close(&o, err);
+}

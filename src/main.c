@@ -8,7 +8,6 @@
  * the command line is reported before a file is touched.
  */
 #include "gdr.h"
-#include "io.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,16 +75,8 @@ static char *command_line(int argc, char **argv)
 static int write_stats(const char *name, const struct gdr_input *in,
                        const struct gdr_mesh *m)
 {
-    struct gdr_quality q;
     struct gdr_error err;
-    struct io_out o;
-    gdr_quality_compute(m, &q);
-    if (io_out_open(&o, name, "", &err) != GDR_OK) {
-        fprintf(stderr, "gdr: %s\n", err.message);
-        return -1;
-    }
-    gdr_stats_json(m, &q, in->npoints, o.f);
-    if (io_out_close(&o, &err) != GDR_OK) {
+    if (gdr_write_stats(name, m, in->npoints, &err) != GDR_OK) {
         fprintf(stderr, "gdr: %s\n", err.message);
         return -1;
     }
@@ -225,14 +216,20 @@ static int png_item(struct wanted *w, const char *v)
     return 0;
 }
 
+/* --view=x0,y0,x1,y1: four numbers of the strict grammar every number of
+ * gdr follows (io.h; no inf, nan or hexadecimal). */
 static int parse_view(const char *v, struct gdr_png_options *po)
 {
     double x[4];
     const char *p = v;
     for (int i = 0; i < 4; i++) {
-        char *end;
-        x[i] = strtod(p, &end);
-        if (end == p || (i < 3 && *end != ',') || (i == 3 && *end != '\0'))
+        const char *end = i < 3 ? strchr(p, ',') : p + strlen(p);
+        char text[64];
+        if (!end || (size_t)(end - p) >= sizeof text)
+            goto bad;
+        memcpy(text, p, (size_t)(end - p));
+        text[end - p] = '\0';
+        if (gdr_parse_real(text, &x[i]) != 0)
             goto bad;
         p = end + 1;
     }
@@ -265,14 +262,22 @@ static void print_statistics(const struct gdr_input *in, const struct gdr_mesh *
     fprintf(stderr, "\n");
     const struct gdr_stats *s = &m->stats;
     if (s->type_a + s->type_b + s->type_c + s->type_shell + s->rejected > 0) {
-        fprintf(stderr, "Refinement (strategy -M%c, delta2 %.6g, delta1 %.6g%s):\n\n",
-                s->strategy, s->delta2, s->delta1,
+        fprintf(stderr, "Refinement (strategy -M%c, %sdelta2 %.6g, delta1 %.6g%s):\n\n",
+                s->strategy,
+                !s->theory ? "" : s->region == GDR_REGION_CIRCLE ? "the paper's circle, "
+                                                                 : "extended region, ",
+                s->delta2, s->delta1,
                 s->theory ? "" : "; the angle bound is outside the GDR proof");
-        fprintf(stderr, "  Type-A points (selection circles): %ld\n", s->type_a);
+        fprintf(stderr, "  Type-A points (selection regions): %ld\n", s->type_a);
+        if (s->theory && s->region == GDR_REGION_EXTENDED)
+            fprintf(stderr, "    of which outside the paper's circle: %ld\n", s->extended_points);
         fprintf(stderr, "  Type-B points (selection intervals): %ld\n", s->type_b);
         fprintf(stderr, "  Type-C points (midpoints, input angles 60-90): %ld\n", s->type_c);
         fprintf(stderr, "  Concentric-shell splits (input angles < 60): %ld\n", s->type_shell);
         fprintf(stderr, "  Rejected candidates (would encroach): %ld\n", s->rejected);
+        if (s->occupied_circles)
+            fprintf(stderr, "  Subsegments left whole with a vertex apart from them in their "
+                            "circle: %ld\n", s->occupied_circles);
         fprintf(stderr, "  Fallbacks (proposals outside their region): %ld\n", s->fallbacks);
         fprintf(stderr, "  Skinny triangles kept at small input angles: %ld\n",
                 s->protected_triangles);
@@ -390,6 +395,160 @@ static void png_caption(char *buf, size_t size, const char *generated,
              m->ntriangles, q.smallest_angle);
 }
 
+/* --- long options ---------------------------------------------------------
+ *
+ * One table for the parser and `gdr -h`; tests/test_manual.py checks that the
+ * manual and the README list exactly these. */
+enum {
+    LO_STATS, LO_MAX_TRIANGLES, LO_LENS, LO_REGION, LO_STRATEGY, LO_ZONE, LO_VTK, LO_MSH, LO_PNG,
+    LO_VIEW, LO_COLOUR, LO_OUTPUT, LO_HELP, LO_VERSION
+};
+
+struct long_option {
+    int id;
+    const char *name;       /* without the "--" */
+    int value;              /* 0: none, 1: optional (=...), 2: required */
+    const char *shape;      /* the value as -h shows it */
+    const char *help;
+};
+
+static const struct long_option long_options[] = {
+    {LO_STATS, "stats", 2, "=FILE", "write the counters and quality figures as JSON (-: stdout)"},
+    {LO_MAX_TRIANGLES, "max-triangles", 2, "=N", "refuse or stop refinement past N triangles (0: no limit)"},
+    {LO_LENS, "lens", 0, "", "segments are encroached within diametral lenses, not circles"},
+    {LO_REGION, "region", 2, "=REGION", "selection region: extended (default) or the paper's circle"},
+    {LO_STRATEGY, "strategy", 2, "=FILE[:ARG]", "placement strategy from a plug-in (as -M@FILE)"},
+    {LO_ZONE, "zone", 2, "=SPEC", "boundary zone of -Mz: IMAGE.pgm@x0,y0,x1,y1 or FILE.zone"},
+    {LO_VTK, "vtk", 1, "[=FORMAT]", "also write VTK: binary (default), ascii or legacy; - stdout"},
+    {LO_MSH, "msh", 1, "[=VERSION]", "also write gmsh MSH: 2.2 (default) or 4.1; - stdout"},
+    {LO_PNG, "png", 1, "[=WxH]", "also draw the mesh into a PNG image; - stdout"},
+    {LO_VIEW, "view", 2, "=x0,y0,x1,y1", "the window --png draws"},
+    {LO_COLOUR, "colour", 2, "=FILL", "--png fills by quality (default) or region; also --color"},
+    {LO_OUTPUT, "output", 2, "=BASE", "output files are BASE.node, BASE.ele, ..."},
+    {LO_HELP, "help", 0, "", "print this help and exit (as -h)"},
+    {LO_VERSION, "version", 0, "", "print the version and exit"},
+};
+#define NLONG (sizeof long_options / sizeof long_options[0])
+
+/* The row of "--name[=value]" into *lo and the value (NULL if none) into
+ * *value: 0, or GDR_ERR_USAGE after printing why. */
+static int long_option_find(const char *a, const struct long_option **lo, const char **value)
+{
+    const char *name = a + 2;
+    size_t len = strcspn(name, "=");
+    *value = name[len] == '=' ? name + len + 1 : NULL;
+    *lo = NULL;
+    for (size_t k = 0; k < NLONG && !*lo; k++)
+        if ((strlen(long_options[k].name) == len && strncmp(name, long_options[k].name, len) == 0) ||
+            (long_options[k].id == LO_COLOUR && len == 5 && strncmp(name, "color", 5) == 0))
+            *lo = &long_options[k];
+    if (!*lo) {
+        fprintf(stderr, "gdr: unknown option %s (gdr -h lists the options)\n", a);
+        return GDR_ERR_USAGE;
+    }
+    if ((*lo)->value == 0 && *value) {
+        fprintf(stderr, "gdr: --%s takes no value, not '%s'\n", (*lo)->name, *value);
+        return GDR_ERR_USAGE;
+    }
+    if ((*lo)->value == 2 && (!*value || !**value)) {
+        fprintf(stderr, "gdr: --%s needs a value: --%s%s\n", (*lo)->name, (*lo)->name,
+                (*lo)->shape);
+        return GDR_ERR_USAGE;
+    }
+    return 0;
+}
+
+static void print_long_options(FILE *f)
+{
+    fputs("\nlong options:\n", f);
+    for (size_t k = 0; k < NLONG; k++) {
+        char left[40];
+        snprintf(left, sizeof left, "--%s%s", long_options[k].name, long_options[k].shape);
+        fprintf(f, "  %-22s%s\n", left, long_options[k].help);
+    }
+}
+
+/* Apply the long option a (a row of long_options) to the options and the
+ * outputs wanted: 0, -1 when the program is done (--version), or the exit
+ * status of a usage error after printing it. */
+static int long_option_apply(const char *a, struct gdr_options *opts, struct wanted *w)
+{
+    const struct long_option *lo = NULL;
+    const char *value = NULL;
+    int st = long_option_find(a, &lo, &value);
+    if (st != 0)
+        return st;
+    switch (lo->id) {
+    case LO_HELP:
+        opts->help = 1;
+        break;
+    case LO_VERSION:
+        printf("gdr %s\n", gdr_version());
+        return -1;
+    case LO_STATS:
+        w->stats = value;
+        break;
+    case LO_MAX_TRIANGLES: {
+        char *end;
+        long v = strtol(value, &end, 10);
+        if (end == value || *end != '\0' || v < 0) {
+            fprintf(stderr, "gdr: --max-triangles needs a whole number >= 0, not '%s'\n",
+                    value);
+            return GDR_ERR_USAGE;
+        }
+        opts->max_triangles = v > 0 ? v : GDR_UNLIMITED; /* 0 removes the limit */
+        break;
+    }
+    case LO_LENS:
+        opts->encroach_lens = 1;
+        break;
+    case LO_REGION:
+        if (strcmp(value, "extended") != 0 && strcmp(value, "circle") != 0) {
+            fprintf(stderr, "gdr: --region takes 'extended' or 'circle', not '%s'\n", value);
+            return GDR_ERR_USAGE;
+        }
+        opts->region = strcmp(value, "circle") == 0 ? GDR_REGION_CIRCLE : GDR_REGION_EXTENDED;
+        break;
+    case LO_VTK:
+        w->vtk = GDR_VTK_XML_BINARY;
+        if (value && output_list("vtk", value, w, vtk_item) != 0)
+            return GDR_ERR_USAGE;
+        break;
+    case LO_MSH:
+        w->msh = GDR_MSH_22;
+        if (value && output_list("msh", value, w, msh_item) != 0)
+            return GDR_ERR_USAGE;
+        break;
+    case LO_PNG:
+        w->png = 1;
+        if (value && output_list("png", value, w, png_item) != 0)
+            return GDR_ERR_USAGE;
+        break;
+    case LO_VIEW:
+        if (parse_view(value, &w->png_opts) != 0)
+            return GDR_ERR_USAGE;
+        break;
+    case LO_COLOUR:
+        if (strcmp(value, "region") != 0 && strcmp(value, "quality") != 0) {
+            fprintf(stderr, "gdr: --colour takes quality or region, not '%s'\n", value);
+            return GDR_ERR_USAGE;
+        }
+        w->png_opts.colour_by_region = strcmp(value, "region") == 0;
+        break;
+    case LO_OUTPUT:
+        w->output = value;
+        break;
+    case LO_ZONE:
+        w->zone = value;
+        break;
+    case LO_STRATEGY:
+        opts->strategy = '@'; /* the same as -M@FILE.so[:ARG] */
+        opts->strategy_plugin = value;
+        break;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     struct gdr_options opts;
@@ -398,8 +557,6 @@ int main(int argc, char **argv)
     struct wanted w;
     struct progress progress = {0, 0, 1.0, 0};
     const char *input = NULL;
-    /* "not implemented" waits until every switch is parsed: a plain usage
-     * error anywhere on the line is the more useful message. */
 
     memset(&w, 0, sizeof w);
     gdr_png_options_init(&w.png_opts);
@@ -408,63 +565,10 @@ int main(int argc, char **argv)
     opts.message_context = &notes;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (strcmp(a, "--help") == 0) {
-            opts.help = 1;
-        } else if (strncmp(a, "--stats=", 8) == 0 && a[8] != '\0') {
-            w.stats = a + 8;
-        } else if (strncmp(a, "--max-triangles=", 16) == 0) {
-            char *end;
-            long v = strtol(a + 16, &end, 10);
-            if (end == a + 16 || *end != '\0' || v < 0) {
-                fprintf(stderr, "gdr: --max-triangles needs a whole number >= 0, not '%s'\n",
-                        a + 16);
-                return GDR_ERR_USAGE;
-            }
-            opts.max_triangles = v;
-        } else if (strcmp(a, "--lens") == 0) {
-            opts.encroach_lens = 1;
-        } else if (strcmp(a, "--vtk") == 0) {
-            w.vtk = GDR_VTK_XML_BINARY;
-        } else if (strncmp(a, "--vtk=", 6) == 0) {
-            w.vtk = GDR_VTK_XML_BINARY;
-            if (output_list("vtk", a + 6, &w, vtk_item) != 0)
-                return GDR_ERR_USAGE;
-        } else if (strcmp(a, "--msh") == 0) {
-            w.msh = GDR_MSH_22;
-        } else if (strncmp(a, "--msh=", 6) == 0) {
-            w.msh = GDR_MSH_22;
-            if (output_list("msh", a + 6, &w, msh_item) != 0)
-                return GDR_ERR_USAGE;
-        } else if (strcmp(a, "--png") == 0) {
-            w.png = 1;
-        } else if (strncmp(a, "--png=", 6) == 0) {
-            w.png = 1;
-            if (output_list("png", a + 6, &w, png_item) != 0)
-                return GDR_ERR_USAGE;
-        } else if (strncmp(a, "--view=", 7) == 0) {
-            if (parse_view(a + 7, &w.png_opts) != 0)
-                return GDR_ERR_USAGE;
-        } else if (strcmp(a, "--colour=region") == 0 || strcmp(a, "--color=region") == 0) {
-            w.png_opts.colour_by_region = 1;
-        } else if (strcmp(a, "--colour=quality") == 0 || strcmp(a, "--color=quality") == 0) {
-            w.png_opts.colour_by_region = 0;
-        } else if (strncmp(a, "--colour=", 9) == 0 || strncmp(a, "--color=", 8) == 0) {
-            fprintf(stderr, "gdr: --colour takes quality or region, not '%s'\n",
-                    strchr(a, '=') + 1);
-            return GDR_ERR_USAGE;
-        } else if (strncmp(a, "--output=", 9) == 0 && a[9] != '\0') {
-            w.output = a + 9;
-        } else if (strncmp(a, "--zone=", 7) == 0 && a[7] != '\0') {
-            w.zone = a + 7;
-        } else if (strncmp(a, "--strategy=", 11) == 0 && a[11] != '\0') {
-            opts.strategy = '@'; /* the same as -M@FILE.so[:ARG] */
-            opts.strategy_plugin = a + 11;
-        } else if (strcmp(a, "--version") == 0) {
-            printf("gdr %s\n", GDR_VERSION);
-            return 0;
-        } else if (a[0] == '-' && a[1] == '-') {
-            fprintf(stderr, "gdr: unknown option %s (gdr -h lists the options)\n", a);
-            return GDR_ERR_USAGE;
+        if (a[0] == '-' && a[1] == '-') {
+            int st = long_option_apply(a, &opts, &w);
+            if (st != 0)
+                return st < 0 ? 0 : st;
         } else if (a[0] == '-' && a[1] != '\0') {
             if (gdr_options_parse(&opts, a, &err) != GDR_OK)
                 return die(err.status, err.message);
@@ -487,6 +591,7 @@ int main(int argc, char **argv)
                 opts.min_angle);
     if (opts.help) {
         fputs(gdr_usage(), stdout);
+        print_long_options(stdout);
         return 0;
     }
     if (!input)
@@ -640,20 +745,23 @@ int main(int argc, char **argv)
     }
     if (opts.verbose)
         print_statistics(&in, &mesh);
-    if (mesh.stats.unsplittable && !mesh.stats.stopped)
-        fprintf(stderr, "gdr: warning: %ld segment split%s could not be made (-Y/-YY, or a "
-                        "segment too short for double precision); triangles there may miss "
-                        "the bounds\n", mesh.stats.unsplittable,
-                mesh.stats.unsplittable == 1 ? "" : "s");
+    /* (splits that could not be made are reported by refinement, with the
+     * triangles they leave below the bounds: stats.stopped 4, exit 8) */
     if (mesh.stats.stopped) {
         struct gdr_quality q;
         gdr_quality_compute(&mesh, &q);
-        fprintf(stderr, "gdr: refinement stopped by %s before every triangle met the "
-                        "bounds; the mesh was written (smallest angle %.4g degrees)\n",
-                mesh.stats.stopped == 1 ? "the Steiner point cap -S"
-                : mesh.stats.stopped == 3 ? "the triangle limit --max-triangles"
-                                          : "the runaway guard",
-                q.smallest_angle);
+        if (mesh.stats.stopped == GDR_STOP_UNMET)
+            fprintf(stderr, "gdr: refinement ended with triangles below the bounds (see "
+                            "above); the mesh was written (smallest angle %.4g degrees)\n",
+                    q.smallest_angle);
+        else
+            fprintf(stderr, "gdr: refinement stopped by %s before every triangle met the "
+                            "bounds; the mesh was written (smallest angle %.4g degrees)\n",
+                    mesh.stats.stopped == GDR_STOP_STEINER ? "the Steiner point cap -S"
+                    : mesh.stats.stopped == GDR_STOP_TRIANGLES
+                        ? "the triangle limit --max-triangles"
+                        : "the runaway guard",
+                    q.smallest_angle);
         status = GDR_INCOMPLETE;
     }
 

@@ -51,6 +51,7 @@ void mesh_free(struct mesh *m)
     gdr_free(m->tn);
     gdr_free(m->tseg);
     gdr_free(m->treg);
+    gdr_free(m->vtri);
     memset(m, 0, sizeof *m);
     m->free_list = MESH_NONE;
     m->last = MESH_NONE;
@@ -70,14 +71,32 @@ int mesh_enable_segments(struct mesh *m)
     return 0;
 }
 
+int mesh_enable_vertex_hints(struct mesh *m)
+{
+    m->vtri = gdr_malloc_array((size_t)m->cap_verts + 1, sizeof(int));
+    if (!m->vtri)
+        return -1;
+    for (int v = 0; v < m->cap_verts; v++)
+        m->vtri[v] = MESH_NONE;
+    for (int t = 0; t < m->ntris; t++)
+        if (!mesh_is_dead(m, t))
+            for (int i = 0; i < 3; i++)
+                mesh_set_hint(m, m->tv[3 * t + i], t);
+    return 0;
+}
+
 int mesh_reserve_vertices(struct mesh *m, int n)
 {
-    int cap = m->cap_verts, cap2 = m->cap_verts;
+    int cap = m->cap_verts, cap2 = m->cap_verts, cap3 = m->cap_verts;
     if (grow((void **)&m->xy, &cap, n, 2 * sizeof(double)))
         return -1;
     if (grow((void **)&m->orig, &cap2, n, sizeof(int)))
         return -1;
+    if (m->vtri && grow((void **)&m->vtri, &cap3, n, sizeof(int)))
+        return -1;
     m->cap_verts = cap < cap2 ? cap : cap2;
+    if (m->vtri && cap3 < m->cap_verts)
+        m->cap_verts = cap3;
     return 0;
 }
 
@@ -113,6 +132,8 @@ int mesh_add_vertex(struct mesh *m, double x, double y, int orig)
     m->xy[2 * (size_t)v] = x;
     m->xy[2 * (size_t)v + 1] = y;
     m->orig[v] = orig;
+    if (m->vtri)
+        m->vtri[v] = MESH_NONE;
     return v;
 }
 

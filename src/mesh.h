@@ -43,6 +43,12 @@
  * store as MESH_OUTSIDE, so the surface stays closed and point location
  * needs no special case; the domain is everything else.
  *
+ * Vertex hints (PSLGs and refinement; NULL otherwise).  vtri[v] is a
+ * triangle that had v as a corner when it was last made: insertion, flips
+ * and segment recovery keep it so, and a user checks it (mesh_vertex_hint)
+ * before trusting it.  It lets segment recovery start at a segment's end
+ * instead of walking there from wherever the last change was.
+ *
  * Dead triangles.  A deleted triangle has tv[3t] == MESH_DEAD and is chained
  * through tn[3t] into a free list that allocation reuses first, so there is
  * no malloc per triangle.
@@ -75,6 +81,7 @@ struct mesh {
     int free_list;   /* first dead triangle, or MESH_NONE */
     int nlive;       /* live triangles, ghosts included */
     int last;        /* a live triangle near the last insertion (walk start) */
+    int *vtri;       /* per vertex: a recent triangle with it, or NULL */
 };
 
 /* Allocation.  These return 0 on success, -1 when out of memory. */
@@ -82,6 +89,8 @@ int mesh_init(struct mesh *m, int vertex_capacity, int triangle_capacity);
 /* Start keeping segments and regions (for PSLGs): every existing edge is
  * no segment, every existing triangle in region 0. */
 int mesh_enable_segments(struct mesh *m);
+/* Start keeping vertex hints (vtri), from a scan of the triangles. */
+int mesh_enable_vertex_hints(struct mesh *m);
 void mesh_free(struct mesh *m);
 int mesh_reserve_vertices(struct mesh *m, int n);
 int mesh_reserve_triangles(struct mesh *m, int n);
@@ -106,6 +115,14 @@ static inline int mesh_is_dead(const struct mesh *m, int t)
     return m->tv[3 * t] == MESH_DEAD;
 }
 
+/* Is t a live real triangle of the domain (not carved away; a store
+ * without regions, treg NULL, is all domain)? */
+static inline int mesh_in_domain(const struct mesh *m, int t)
+{
+    return !mesh_is_dead(m, t) && !mesh_is_ghost(m, t) &&
+           (!m->treg || m->treg[t] != MESH_OUTSIDE);
+}
+
 /* Glue two slots together as the two sides of one edge. */
 static inline void mesh_link(struct mesh *m, int s1, int s2)
 {
@@ -128,6 +145,28 @@ static inline void mesh_set_segment(struct mesh *m, int s, int seg)
 static inline const double *mesh_point(const struct mesh *m, int v)
 {
     return m->xy + 2 * (size_t)v;
+}
+
+/* Record t as the triangle of corner v (not the vertex at infinity). */
+static inline void mesh_set_hint(struct mesh *m, int v, int t)
+{
+    if (m->vtri && v >= 0)
+        m->vtri[v] = t;
+}
+
+/* A live triangle with corner v from the hints, and v's corner index in
+ * it; MESH_NONE when the hint is missing or stale. */
+static inline int mesh_vertex_hint(const struct mesh *m, int v, int *corner)
+{
+    int t = m->vtri ? m->vtri[v] : MESH_NONE;
+    if (t < 0 || t >= m->ntris || mesh_is_dead(m, t))
+        return MESH_NONE;
+    for (int i = 0; i < 3; i++)
+        if (m->tv[3 * t + i] == v) {
+            *corner = i;
+            return t;
+        }
+    return MESH_NONE;
 }
 
 #endif

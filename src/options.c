@@ -30,7 +30,7 @@
 #include <string.h>
 
 #include "gdr.h"
-#include "io.h"
+#include "reader.h"
 
 enum opt_arg {
     ARG_NONE,     /* a plain letter */
@@ -157,7 +157,7 @@ void gdr_options_init(struct gdr_options *opts)
     memset(opts, 0, sizeof *opts);
     opts->min_angle = 20.0;
     opts->max_area = 0.0;
-    opts->max_steiner = -1;
+    opts->max_steiner = GDR_UNLIMITED;
     opts->max_triangles = GDR_DEFAULT_MAX_TRIANGLES;
     opts->order = 1;
     opts->strategy = 'o';

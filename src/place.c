@@ -13,6 +13,8 @@
  */
 #include "place.h"
 
+#include "selection.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -55,7 +57,7 @@ void place_offcentre(const struct place_triangle *t, double out[2])
     double dx = t->centre[0] - mx, dy = t->centre[1] - my;
     double dc = sqrt(dx * dx + dy * dy);
     double half = 0.5 * sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]));
-    double d = 0.95 * half * t->offcentre;
+    double d = 0.95 * half * t->offcentre_cot;
     if (dc > 0 && d < dc) {
         out[0] = mx + dx * (d / dc);
         out[1] = my + dy * (d / dc);
@@ -65,24 +67,47 @@ void place_offcentre(const struct place_triangle *t, double out[2])
     }
 }
 
+/* Within the proof the off-centre is a point of E(t) up to about 20.5
+ * degrees (selection.c); above, where E(t) thins to a sliver round the
+ * segment from p^ to c, it is swung round p^ onto that segment, which keeps
+ * its distance from the edge's end (measured, -q20.7: shore_500 20620
+ * triangles pulled towards c, 14719 swung, 14980 at -q21; brain 774, 672,
+ * 684), else pulled towards c. */
+void place_offcentre_in_region(const struct place_triangle *t, double out[2])
+{
+    place_offcentre(t, out);
+    if (!t->in_theory || selection_contains(t->sel, out))
+        return;
+    double q[2];
+    if (selection_swing(t->sel, out, q))
+        out[0] = q[0], out[1] = q[1];
+    else
+        selection_pull(t->sel, out);
+}
+
 static void offcentre_triangle(struct place_state *st, const struct place_triangle *t,
                                double out[2])
 {
     (void)st;
-    place_offcentre(t, out);
+    place_offcentre_in_region(t, out);
 }
 
-/* A uniform point of the selection circle, by rejection from the square. */
+/* A uniform point of the selection region, by rejection from the square
+ * round the disk that holds it (E(t) fills a fair share of it: a few tries);
+ * after 1000 misses, the centre. */
 static void random_triangle(struct place_state *st, const struct place_triangle *t,
                             double out[2])
 {
-    double u, v;
-    do {
-        u = 2 * place_uniform(st) - 1;
-        v = 2 * place_uniform(st) - 1;
-    } while (u * u + v * v > 1);
-    out[0] = t->centre[0] + u * t->region;
-    out[1] = t->centre[1] + v * t->region;
+    /* without the proof: the circle of the given parameters */
+    double R = t->in_theory ? selection_radius(t->sel) : t->region_radius;
+    for (int k = 0; k < 1000; k++) {
+        double u = 2 * place_uniform(st) - 1, v = 2 * place_uniform(st) - 1;
+        out[0] = t->centre[0] + u * R;
+        out[1] = t->centre[1] + v * R;
+        if (u * u + v * v <= 1 && (!t->in_theory || selection_contains(t->sel, out)))
+            return;
+    }
+    out[0] = t->centre[0], out[1] = t->centre[1];
 }
 
 static double random_segment(struct place_state *st, const struct place_segment *s)

@@ -19,6 +19,7 @@
 #include <stdint.h>
 
 struct gdr_view;
+struct selection;
 
 /* What a strategy sees of a bad triangle (coordinates are the core's
  * internal, rescaled ones). */
@@ -27,10 +28,11 @@ struct place_triangle {
     int shortest;              /* the shortest edge is opposite this corner */
     double centre[2];          /* circumcentre c */
     double radius;             /* circumradius r */
-    double region;             /* selection circle radius r (1 - delta2) */
-    double min_angle;          /* the bound theta, in radians */
-    double offcentre;          /* cot(theta / 2), for off-centres */
-    int theory;                /* the selection circle is enforced */
+    double region_radius;      /* the paper's circle: |p - c| <= r (1 - delta2) */
+    double theta;              /* the angle bound, in radians (0 without) */
+    double offcentre_cot;      /* cot(theta / 2), for off-centres */
+    int in_theory;             /* the selection region is enforced */
+    const struct selection *sel; /* the selection region (selection.h) */
     struct gdr_view *view;     /* the neighbourhood (strategy.h), for rows
                                   with needs_view; NULL otherwise */
 };
@@ -71,6 +73,10 @@ double place_uniform(struct place_state *st);
 
 /* Ungor's off-centre of t (the -Mo point), also a candidate of others. */
 void place_offcentre(const struct place_triangle *t, double out[2]);
+
+/* The off-centre moved into t's selection region when the proof applies
+ * (the -Mo point). */
+void place_offcentre_in_region(const struct place_triangle *t, double out[2]);
 
 /* -Mg: the optimisation-based strategy (place_opt.c). */
 void place_opt_triangle(struct place_state *st, const struct place_triangle *t, double out[2]);

@@ -142,6 +142,7 @@
  * other bounds), not on single decisions.
  */
 #include "place.h"
+#include "selection.h"
 #include "strategy.h"
 
 #include <math.h>
@@ -196,11 +197,15 @@ static double opt_dist2(const double *a, const double *b)
     return dx * dx + dy * dy;
 }
 
-/* Move p where the core would accept it: the selection disk in theory,
- * inside the circumdisk (shrunk a little) otherwise. */
+/* Move p where the core would accept it: into the selection region in
+ * theory, inside the circumdisk (shrunk a little) otherwise. */
 static void opt_confine(const struct place_triangle *t, double p[2])
 {
-    double lim = t->theory ? t->region : 0.98 * t->radius;
+    if (t->in_theory) {
+        selection_pull(t->sel, p);
+        return;
+    }
+    double lim = 0.98 * t->radius;
     double dx = p[0] - t->centre[0], dy = p[1] - t->centre[1];
     double d = sqrt(dx * dx + dy * dy);
     if (d > lim) {
@@ -214,10 +219,10 @@ static void opt_try(struct gdr_view *v, const struct place_triangle *t, const do
 {
     double p[2] = {q[0], q[1]};
     /* without the proof o is strictly inside the circumdisk as it is */
-    if (t->theory || best->rest)
+    if (t->in_theory || best->rest)
         opt_confine(t, p);
     /* without the proof, stay near the shortest edge (the top comment) */
-    if (!t->theory && best->rest && opt_dist2(p, best->mid) > best->reach2)
+    if (!t->in_theory && best->rest && opt_dist2(p, best->mid) > best->reach2)
         return;
     struct strategy_eval e;
     if (strategy_cavity(v, p, &e))
@@ -225,7 +230,7 @@ static void opt_try(struct gdr_view *v, const struct place_triangle *t, const do
     /* Without the proof, keep the off-centre's promise: no new edge shorter
      * than the bad triangle's shortest, or refinement may cascade; with a
      * margin for all but o (see the top comment). */
-    if (!t->theory && e.nearest2 < best->lmin2 * (best->rest ? OPT_EDGE_MARGIN : 1.0))
+    if (!t->in_theory && e.nearest2 < best->lmin2 * (best->rest ? OPT_EDGE_MARGIN : 1.0))
         return;
     if (!best->rest) {
         best->ohave = 1, best->onbad = e.nbad, best->onewbad = e.newbad;
@@ -236,10 +241,10 @@ static void opt_try(struct gdr_view *v, const struct place_triangle *t, const do
         if (e.encroached)
             return;
         /* with the proof, not worse than o on either count */
-        if (t->theory && best->ohave && (e.nbad < best->onbad || e.newbad > best->onewbad))
+        if (t->in_theory && best->ohave && (e.nbad < best->onbad || e.newbad > best->onewbad))
             return;
         /* with the proof, not much farther from the vertices than o */
-        if (t->theory && best->ohave && e.nearest2 > OPT_NEAR_SLACK * best->onear2)
+        if (t->in_theory && best->ohave && e.nearest2 > OPT_NEAR_SLACK * best->onear2)
             return;
     }
     /* Each insertion adds two triangles whatever it destroys, so the count
@@ -251,7 +256,7 @@ static void opt_try(struct gdr_view *v, const struct place_triangle *t, const do
     /* With the proof, among candidates that already beat o, an equal score
      * goes to the best-shaped new triangles (never displacing o itself). */
     if (!best->have || score > best->score ||
-        (t->theory && best->won && score == best->score && e.worst_sin2 > best->worst)) {
+        (t->in_theory && best->won && score == best->score && e.worst_sin2 > best->worst)) {
         best->have = 1;
         best->won = best->rest;
         best->worst = e.worst_sin2;
@@ -270,9 +275,7 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
 {
     (void)st;
     double o[2];
-    place_offcentre(t, o);
-    if (t->theory)
-        opt_confine(t, o);
+    place_offcentre_in_region(t, o);
     out[0] = o[0], out[1] = o[1];
     struct gdr_view *v = t->view;
     if (!v)
@@ -291,7 +294,8 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
     }
     /* the circumcentres of the bad triangles around: one point for two */
     const struct mesh *m = v->m;
-    double lim2 = t->theory ? t->region * t->region : 0.98 * 0.98 * t->radius * t->radius;
+    double reach = t->in_theory ? selection_radius(t->sel) : 0.98 * t->radius;
+    double lim2 = reach * reach;
     for (int k = 1; k < v->nnear && k < OPT_MAX; k++) {
         const int *tv = m->tv + 3 * v->near[k];
         const double *a = mesh_point(m, tv[0]), *b = mesh_point(m, tv[1]),
@@ -305,7 +309,7 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
             continue;
         /* cc, or (with the proof) the nearest point to it that this
          * triangle may use; without the proof only cc itself */
-        if (t->theory || opt_dist2(cc, t->centre) < lim2)
+        if (t->in_theory || opt_dist2(cc, t->centre) < lim2)
             opt_try(v, t, cc, &best);
         /* the neighbour's own off-centre: if it is in our circumdisk, one
          * off-centre-quality point serves both */
@@ -324,7 +328,7 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
             opt_try(v, t, q, &best);
         }
     }
-    if (!t->theory) {
+    {
         /* further along the bisector of the shortest edge than -Mo goes,
          * nearly to the exact off-centre.  Not to it: there the new
          * triangle on that edge meets the bound with no margin, and the
@@ -337,14 +341,14 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
         /* beyond o, then nearer to the edge than o (the top comment) */
         static const double f[] = {0.995, 0.99, 0.975, 0.9, 0.8, 0.7, 0.6};
         for (int k = 0; k < 7; k++) {
-            double d = f[k] * half * t->offcentre;
+            double d = f[k] * half * t->offcentre_cot;
             if (dc > 0 && d < dc) {
                 q[0] = mx + dx * (d / dc), q[1] = my + dy * (d / dc);
                 opt_try(v, t, q, &best);
             }
         }
     }
-    if (t->theory && t->region > 0) {
+    if (t->in_theory && selection_radius(t->sel) > 0) {
         static const double dirs[8][2] = {{1, 0}, {0.70710678118654752, 0.70710678118654752},
                                           {0, 1}, {-0.70710678118654752, 0.70710678118654752},
                                           {-1, 0}, {-0.70710678118654752, -0.70710678118654752},
@@ -355,8 +359,10 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
         for (int k = 0; k < 8; k++) {
             if (dirs[k][0] * ox + dirs[k][1] * oy < half)
                 continue;
-            q[0] = t->centre[0] + dirs[k][0] * t->region;
-            q[1] = t->centre[1] + dirs[k][1] * t->region;
+            /* the disk that holds the region: opt_try pulls the point in */
+            double rr = selection_radius(t->sel);
+            q[0] = t->centre[0] + dirs[k][0] * rr;
+            q[1] = t->centre[1] + dirs[k][1] * rr;
             opt_try(v, t, q, &best);
         }
     }

@@ -9,13 +9,10 @@
  * triangles -- smallest angle below the bound, or area above it -- wait in
  * a bucket queue: those with the shortest shortest edge first (in steps of
  * a quarter octave), and among those the worst angle first (four steps);
- * too-big ones last.  Worst angle first alone (the order until 0.1) made
- * meshes that lost their grading above about 30 degrees: lake.poly -q33
- * 456 triangles against 388 now, brain.poly -q34 4772 against 1902,
- * clusters.node -q34 10^8 (the triangle limit) against 5432; Triangle
- * 1.6 makes 398, 1876 and 5701.  Small triangles first keep the fine
+ * too-big ones last (refine_queue.c).  Small triangles first keep the fine
  * parts fixed before their off-centres are taken as the size to match in
- * the coarse ones (tools/strategy_table.py, the hook's scorecard).
+ * the coarse ones; worst angle first alone lost the grading above about 30
+ * degrees (the measurements: tools/BENCHMARKS.md, "Queue order").
  *
  * For a bad triangle the strategy (place.c) proposes a point; the core
  * checks that it lies in the selection circle (centre c, radius r(1-d2))
@@ -60,111 +57,66 @@
 #include "refine.h"
 
 #include "alloc.h"
+#include "encroach.h"
+#include "geom.h"
 #include "insert.h"
 #include "place.h"
 #include "predicates.h"
+#include "refine_arms.h"
+#include "refine_queue.h"
+#include "selection.h"
 #include "strategy.h"
-#include "zone.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
-/* angle-bad buckets: NLENGTH shortest-edge classes x NANGLE angle classes */
-#define NLENGTH 1024
-#define NANGLE 4
-#define NBUCKETS (NLENGTH * NANGLE)
-/* classes of the smallest angle, for the progress display only */
-#define NPROGRESS 64
 #define GUARD_FACTOR 64.0
 
-enum { CLASS_NONE = 0, CLASS_RIGHT = 1 /* [60, 90) */, CLASS_SMALL = 2 /* < 60 */ };
 enum { VT_INPUT = 0, VT_A = 1, VT_B = 2, VT_C = 3, VT_SHELL = 4 };
 
-struct bad { int t, v[3], angle; /* progress class, or -1 */ };
 struct enc { int a, b, forced; };
-
-struct bucket {
-    struct bad *e;
-    int head, len, cap;
-};
 
 struct refine {
     struct run *r;
+    const struct refine_params *P; /* what to do (refine.h) */
     struct mesh *m;
     struct insert_scratch *s;
     const struct place_strategy *strategy;
     const struct gdr_strategy *custom; /* the program's or a plug-in's, or NULL */
     struct place_state place;
     struct gdr_view view;   /* what strategies see (strategy.h) */
-    double sin2_bound;      /* sin^2 of the angle bound; 0 without -q */
-    double theta;           /* the bound in radians */
-    double offcot;          /* cot(theta / 2) */
-    double delta1, delta2;
-    int theory;             /* the bound is within the proof: check regions */
-    int lens;               /* diametral lenses instead of circles */
-    double area_bound;      /* scaled global bound, 0 if none */
-    double *region_area;    /* scaled bound per treg value (index), 0 if none */
-    int nregion_area;
-    int use_tri_areas;      /* -r with .area: per previous triangle */
-    struct bucket *q;       /* NBUCKETS + 1; the last one: only too big */
-    uint64_t full[(NBUCKETS + 64) / 64]; /* which buckets hold entries */
-    int from;               /* no bit in full[] before this word */
-    long waiting[NPROGRESS]; /* angle-bad entries queued, by angle class */
+    struct refine_queue queue; /* bad triangles (refine_queue.h) */
     struct enc *enc;
     int nenc, enc_cap;
+    int lazy;               /* a vertex apart from a subsegment files it in
+                               occupied instead of splitting it, unless it
+                               is in the subsegment's lens ... */
+    double lens_cos2;       /* ... cos^2 of its angle, 180 - 2 theta */
+    struct encroach_set occupied;
     /* per internal vertex */
     unsigned char *vtype;
-    int *on;                /* two per vertex: for a created segment point, the
-                               directions at the two ends of the initial
-                               subsegment it lies on; -1 otherwise */
     int vcap;
-    /* initial corners: directions of the subsegments at each vertex */
-    int nverts0;
-    int *dir_start;
-    double *dir;
-    unsigned char *dir_class;
-    int *dir_owner;         /* the vertex a direction starts at */
-    int *dir_twin;          /* the same subsegment's direction at its other end */
+    struct refine_arms arms; /* corners and small input angles (refine_arms.h) */
     long steiner, cap;
     struct gdr_stats *stats;
     char *reported;         /* small-angle apexes already reported */
     double tiny2;           /* the runaway guard: squared insertion radius */
+    double proven;          /* D of Theorem 6.4 when it makes the guard
+                               unreachable (R(p) >= lfs / D), else 0 */
     int guarded;            /* the guard fired */
     int limited;            /* the triangle limit (--max-triangles) was reached */
     int precision;          /* the guard fired at the limit of double precision */
     double precision_at[2]; /*     where (internal coordinates) */
+    int unsplit_why;        /* the last segment split not made: UNSPLIT_* */
 };
+
+enum { UNSPLIT_NONE, UNSPLIT_SWITCH, UNSPLIT_PLACE, UNSPLIT_PRECISION };
 
 
 /* ---- small helpers ---------------------------------------------------- */
-
-static int grow(void **p, int *cap, int need, size_t elem)
-{
-    if (need <= *cap)
-        return 0;
-    int n = *cap ? *cap : 64;
-    while (n < need)
-        n *= 2;
-    void *q = gdr_realloc(*p, (size_t)n * elem);
-    if (!q)
-        return -1;
-    *p = q;
-    *cap = n;
-    return 0;
-}
-
-static int in_domain(const struct mesh *m, int t)
-{
-    return !mesh_is_dead(m, t) && !mesh_is_ghost(m, t) && m->treg[t] != MESH_OUTSIDE;
-}
-
-static double dist2(const double *a, const double *b)
-{
-    double dx = a[0] - b[0], dy = a[1] - b[1];
-    return dx * dx + dy * dy;
-}
 
 /* The squared insertion radius of p: its distance to the nearest vertex of
  * the cavity found last (the vertices it is about to be joined to). */
@@ -175,7 +127,7 @@ static double insertion_radius2(const struct refine *R, const double *p)
         int v = R->s->boundary[4 * k];
         if (v == MESH_INFINITE)
             continue;
-        double d = dist2(p, mesh_point(R->m, v));
+        double d = geom_dist2(p, mesh_point(R->m, v));
         if (d < best)
             best = d;
     }
@@ -194,16 +146,6 @@ static int below_precision(struct refine *R, const double *p, double d2)
     R->guarded = R->precision = 1;
     R->precision_at[0] = p[0], R->precision_at[1] = p[1];
     return 1;
-}
-
-/* Circumcentre of a, b, c, computed relative to a for accuracy. */
-static void circumcentre(const double *a, const double *b, const double *c, double out[2])
-{
-    double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
-    double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
-    double d = 2 * (bx * cy - by * cx);
-    out[0] = a[0] + (cy * b2 - by * c2) / d;
-    out[1] = a[1] + (bx * c2 - cx * b2) / d;
 }
 
 /* Is point p in the closure of live real triangle t? */
@@ -238,10 +180,10 @@ static int add_vertex(struct refine *R, const double *p, int type, int on0, int 
         if (!vt)
             return -1;
         R->vtype = vt;
-        int *on = gdr_realloc(R->on, (size_t)cap * 2 * sizeof(int));
+        int *on = gdr_realloc(R->arms.on, (size_t)cap * 2 * sizeof(int));
         if (!on)
             return -1;
-        R->on = on;
+        R->arms.on = on;
         if (R->r->vattr) {
             size_t na = (size_t)R->r->in->nattributes;
             double *va = gdr_realloc(R->r->vattr, (size_t)cap * na * sizeof(double));
@@ -252,8 +194,8 @@ static int add_vertex(struct refine *R, const double *p, int type, int on0, int 
         R->vcap = cap;
     }
     R->vtype[v] = (unsigned char)type;
-    R->on[2 * v] = on0;
-    R->on[2 * v + 1] = on1;
+    R->arms.on[2 * v] = on0;
+    R->arms.on[2 * v + 1] = on1;
     return v;
 }
 
@@ -295,213 +237,28 @@ static void attributes_in_triangle(struct refine *R, int v, int t)
         va[(size_t)v * na + q] = f0[q] + wb * (f1[q] - f0[q]) + wc * (f2[q] - f0[q]);
 }
 
-/* The input-angle class of the subsegment from corner x towards y. */
-static int corner_dir(const struct refine *R, int x, int y)
-{
-    if (x >= R->nverts0)
-        return -1;
-    const double *px = mesh_point(R->m, x), *py = mesh_point(R->m, y);
-    double dx = py[0] - px[0], dy = py[1] - px[1], len = sqrt(dx * dx + dy * dy);
-    int best = -1;
-    double bestdot = -2;
-    for (int k = R->dir_start[x]; k < R->dir_start[x + 1]; k++) {
-        double d = (R->dir[2 * k] * dx + R->dir[2 * k + 1] * dy) / len;
-        if (d > bestdot)
-            bestdot = d, best = k;
-    }
-    return best;
-}
 
-/* The input-angle class of the subsegment from corner x towards y. */
-static int corner_class(const struct refine *R, int x, int y)
-{
-    int k = corner_dir(R, x, y);
-    return k < 0 ? CLASS_NONE : R->dir_class[k];
-}
 
-/* Directions of all subsegments at every vertex present before refinement,
- * and for each the class of the smallest angle it makes with another. */
-static int setup_corners(struct refine *R)
+
+
+
+
+
+
+
+/* The corners of the input (refine_arms.h) and the type of every vertex
+ * present before refinement. */
+static int setup_vertices(struct refine *R)
 {
-    struct mesh *m = R->m;
-    int n = m->nverts;
-    R->nverts0 = n;
-    R->dir_start = gdr_calloc((size_t)n + 2, sizeof(int));
-    if (!R->dir_start)
-        return -1;
-    for (int t = 0; t < m->ntris; t++) {
-        if (mesh_is_dead(m, t) || mesh_is_ghost(m, t))
-            continue;
-        for (int i = 0; i < 3; i++)
-            if (m->tseg[3 * t + i] != MESH_NONE) {
-                /* count each edge once per end: from the lower triangle */
-                int nt = slot_tri(m->tn[3 * t + i]);
-                if (!mesh_is_ghost(m, nt) && nt < t)
-                    continue;
-                R->dir_start[m->tv[3 * t + mesh_next(i)] + 1]++;
-                R->dir_start[m->tv[3 * t + mesh_prev(i)] + 1]++;
-            }
-    }
-    for (int v = 0; v < n; v++)
-        R->dir_start[v + 1] += R->dir_start[v];
-    int total = R->dir_start[n];
-    R->dir = gdr_malloc_array((size_t)total + 1, 2 * sizeof(double));
-    R->dir_class = gdr_calloc((size_t)total + 1, 1);
-    R->dir_owner = gdr_malloc_array((size_t)total + 1, sizeof(int));
-    R->dir_twin = gdr_malloc_array((size_t)total + 1, sizeof(int));
-    int *fill = gdr_malloc_array((size_t)n + 1, sizeof(int));
-    if (!R->dir || !R->dir_class || !R->dir_owner || !R->dir_twin || !fill) {
-        gdr_free(fill);
-        return -1;
-    }
-    memcpy(fill, R->dir_start, (size_t)n * sizeof(int));
-    for (int t = 0; t < m->ntris; t++) {
-        if (mesh_is_dead(m, t) || mesh_is_ghost(m, t))
-            continue;
-        for (int i = 0; i < 3; i++) {
-            if (m->tseg[3 * t + i] == MESH_NONE)
-                continue;
-            int nt = slot_tri(m->tn[3 * t + i]);
-            if (!mesh_is_ghost(m, nt) && nt < t)
-                continue;
-            int a = m->tv[3 * t + mesh_next(i)], b = m->tv[3 * t + mesh_prev(i)];
-            const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
-            double dx = pb[0] - pa[0], dy = pb[1] - pa[1], len = sqrt(dx * dx + dy * dy);
-            int ka = fill[a]++, kb = fill[b]++;
-            R->dir[2 * ka] = dx / len, R->dir[2 * ka + 1] = dy / len;
-            R->dir[2 * kb] = -dx / len, R->dir[2 * kb + 1] = -dy / len;
-            R->dir_owner[ka] = a, R->dir_owner[kb] = b;
-            R->dir_twin[ka] = kb, R->dir_twin[kb] = ka;
-        }
-    }
-    gdr_free(fill);
-    /* cos 60 = 0.5, cos 90 = 0 */
-    for (int v = 0; v < n; v++)
-        for (int k = R->dir_start[v]; k < R->dir_start[v + 1]; k++) {
-            double best = -1;
-            for (int j = R->dir_start[v]; j < R->dir_start[v + 1]; j++)
-                if (j != k) {
-                    double c = R->dir[2 * k] * R->dir[2 * j] + R->dir[2 * k + 1] * R->dir[2 * j + 1];
-                    if (c > best)
-                        best = c;
-                }
-            R->dir_class[k] = best > 0.5 ? CLASS_SMALL : best > 0 ? CLASS_RIGHT : CLASS_NONE;
-        }
+    int n = R->m->nverts;
     R->vcap = n + 64;
+    if (arms_setup(&R->arms, R->m, R->vcap))
+        return -1;
     R->vtype = gdr_malloc_array((size_t)R->vcap, 1);
-    R->on = gdr_malloc_array((size_t)R->vcap, 2 * sizeof(int));
-    if (!R->vtype || !R->on)
+    if (!R->vtype)
         return -1;
-    for (int v = 0; v < n; v++) {
+    for (int v = 0; v < n; v++)
         R->vtype[v] = VT_INPUT;
-        R->on[2 * v] = R->on[2 * v + 1] = -1;
-    }
-    return 0;
-}
-
-/* ---- the arms of small input angles -------------------------------------
- *
- * An arm of a small-angle apex X is one of X's initial subsegments in a
- * small angle (a direction index k at X with class CLASS_SMALL).  Its
- * points are the points created on it (R->on names the initial
- * subsegment, so a point between two small angles belongs to both) and,
- * where the caller says so, the vertex at its far end.  Two points on
- * different arms of one small angle are the input's doing: a triangle
- * whose shortest edge joins two created ones is left alone
- * (protected_triangle), and neither kind makes a subsegment of the other
- * arm encroached (check_subsegment). */
-
-/* The initial subsegment that subsegment a-b is part of, by its directions
- * at its two ends (-1, -1 if none): a created end's, or a-b's own. */
-static void initial_subsegment(const struct refine *R, int a, int b, int *k0, int *k1)
-{
-    *k0 = *k1 = -1;
-    if (a >= R->nverts0)
-        *k0 = R->on[2 * a], *k1 = R->on[2 * a + 1];
-    else if (b >= R->nverts0)
-        *k0 = R->on[2 * b], *k1 = R->on[2 * b + 1];
-    else
-        for (int k = R->dir_start[a]; k < R->dir_start[a + 1]; k++)
-            if (R->dir_owner[R->dir_twin[k]] == b)
-                *k0 = k, *k1 = R->dir_twin[k];
-}
-
-/* The arm of X that vertex v lies on: a direction index at X, -2 for X
- * itself, -1 if none.  The far end counts only with far_ends. */
-static int arm_of(const struct refine *R, int v, int x, int far_ends)
-{
-    if (v == x)
-        return -2;
-    if (v >= R->nverts0) {
-        for (int j = 0; j < 2; j++) {
-            int k = R->on[2 * v + j];
-            if (k >= 0 && R->dir_owner[k] == x && R->dir_class[k] == CLASS_SMALL)
-                return k;
-        }
-        return -1;
-    }
-    if (!far_ends || x >= R->nverts0)
-        return -1;
-    for (int k = R->dir_start[x]; k < R->dir_start[x + 1]; k++)
-        if (R->dir_class[k] == CLASS_SMALL && R->dir_owner[R->dir_twin[k]] == v)
-            return k;
-    return -1;
-}
-
-/* Do arms j and k (or X itself, -2) of apex X differ and make a small
- * angle? */
-static int arms_apart(const struct refine *R, int j, int k)
-{
-    if (j == -1 || k == -1 || j == k)
-        return 0;
-    if (j == -2 || k == -2)
-        return 1;
-    return R->dir[2 * j] * R->dir[2 * k] + R->dir[2 * j + 1] * R->dir[2 * k + 1] > 0.5;
-}
-
-/* The small-angle apex that makes p-q an edge across one of its angles:
- * p and q created points on two different arms of it, or one of them the
- * apex and the other a created point on its arm; -1 if none.  Not the
- * far ends: created points lie on concentric shells, while the ends of
- * two arms may be at any distances (a 15-degree wedge with arms 4 and 1
- * long must still be split). */
-static int across_small_angle(const struct refine *R, int p, int q)
-{
-    for (int i = 0; i < 2; i++) {
-        int v = i ? q : p;
-        if (v < R->nverts0)
-            continue;
-        for (int j = 0; j < 2; j++) {
-            int k = R->on[2 * v + j];
-            if (k < 0 || R->dir_class[k] != CLASS_SMALL)
-                continue;
-            int x = R->dir_owner[k];
-            if (arms_apart(R, arm_of(R, p, x, 0), arm_of(R, q, x, 0)))
-                return x;
-        }
-    }
-    return -1;
-}
-
-/* Does the subsegment a-b lie on an arm of a small angle that vertex w lies
- * on another arm of (w created, or the arm's far end)?  Then w does not
- * encroach upon it: on concentric shells the arms' points never encroach
- * upon each other's pieces in exact arithmetic, and rounded ones, or the
- * far ends of long thin wedges, would split the arms against each other
- * without end (a 1e-6-degree hull sliver took 10^8 triangles).  Triangles
- * that still need the split ask for it with their Steiner candidates. */
-static int arm_against_arm(const struct refine *R, int a, int b, int w)
-{
-    int k0, k1;
-    initial_subsegment(R, a, b, &k0, &k1);
-    for (int j = 0; j < 2; j++) {
-        int k = j ? k1 : k0;
-        if (k < 0 || R->dir_class[k] != CLASS_SMALL)
-            continue;
-        int rw = arm_of(R, w, R->dir_owner[k], 1);
-        if (rw >= 0 && arms_apart(R, k, rw))
-            return 1;
-    }
     return 0;
 }
 
@@ -519,7 +276,7 @@ static int setup_attributes(struct refine *R)
     if (!va)
         return -1;
     R->r->vattr = va;
-    for (int v = 0; v < R->nverts0; v++) {
+    for (int v = 0; v < R->arms.nverts0; v++) {
         if (m->orig[v] >= 0)
             memcpy(va + (size_t)v * na, in->attributes + (size_t)m->orig[v] * na,
                    na * sizeof(double));
@@ -535,18 +292,19 @@ static int setup_attributes(struct refine *R)
 
 /* ---- the bad-triangle queue -------------------------------------------- */
 
-/* Is triangle t above its area bound (global, regional or per previous
- * triangle), or does the user's test (-u) say it is too big? */
 /* The area bound that applies in region reg (scaled), 0 if none. */
 static double area_bound_at(const struct refine *R, int reg)
 {
-    double bound = R->area_bound;
-    if (reg > 0 && reg < R->nregion_area && R->region_area[reg] > 0 &&
-        (bound <= 0 || R->region_area[reg] < bound))
-        bound = R->region_area[reg];
+    double bound = R->P->area_bound;
+    if (reg > 0 && reg < R->P->nregion_area && R->P->region_area[reg] > 0 &&
+        (bound <= 0 || R->P->region_area[reg] < bound))
+        bound = R->P->region_area[reg];
     return bound;
 }
 
+/* Is the triangle a, b, c of region reg above its area bound (global,
+ * regional or per previous triangle), or does the user's test (-u) say it
+ * is too big? */
 static int too_big_pts(const struct refine *R, const double *a, const double *b,
                        const double *c, int reg)
 {
@@ -554,13 +312,13 @@ static int too_big_pts(const struct refine *R, const double *a, const double *b,
     double bound = area_bound_at(R, reg);
     if (bound > 0 && 0.5 * area2 > bound)
         return 1;
-    const struct gdr_options *o = R->r->opts;
-    if (o->user_test && o->user_test_fn) {
+    const struct refine_params *o = R->P;
+    if (o->user_test) {
         /* the user sees the caller's coordinates, not the rescaled ones */
         int e = R->r->exponent;
         double ua[2] = {ldexp(a[0], e), ldexp(a[1], e)}, ub[2] = {ldexp(b[0], e), ldexp(b[1], e)},
                uc[2] = {ldexp(c[0], e), ldexp(c[1], e)};
-        if (o->user_test_fn(o->user_test_context, ua, ub, uc, ldexp(0.5 * area2, 2 * e)))
+        if (o->user_test(o->user_test_context, ua, ub, uc, ldexp(0.5 * area2, 2 * e)))
             return 1;
     }
     return 0;
@@ -584,16 +342,16 @@ static int clamp(int k, int n)
 static int badness_pts(const struct refine *R, const double *a, const double *b,
                        const double *c, int reg, int *angle)
 {
-    double l0 = dist2(b, c), l1 = dist2(c, a), l2 = dist2(a, b);
+    double l0 = geom_dist2(b, c), l1 = geom_dist2(c, a), l2 = geom_dist2(a, b);
     double lmin = l0 < l1 ? (l0 < l2 ? l0 : l2) : (l1 < l2 ? l1 : l2);
     double area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     if (angle)
         *angle = -1;
-    if (R->sin2_bound > 0) {
+    if (R->P->sin2_theta > 0) {
         /* sin^2 of the smallest angle = (2A)^2 lmin / (l0 l1 l2) */
         double sin2 = area2 * area2 * lmin / (l0 * l1 * l2);
-        if (sin2 < R->sin2_bound) {
-            double f = sin2 / R->sin2_bound;
+        if (sin2 < R->P->sin2_theta) {
+            double f = sin2 / R->P->sin2_theta;
             /* lmin = m 2^e, m in [0.5, 1): a quarter octave of the length
              * is half a step of e */
             int e;
@@ -625,44 +383,7 @@ static int push_bad(struct refine *R, int t)
     int angle, k = badness(R, t, &angle);
     if (!k)
         return 0;
-    struct bucket *b = &R->q[k - 1];
-    if (b->head > 0 && b->head == b->len)
-        b->head = b->len = 0;
-    R->full[(k - 1) / 64] |= (uint64_t)1 << ((k - 1) % 64);
-    if ((k - 1) / 64 < R->from)
-        R->from = (k - 1) / 64;
-    if (grow((void **)&b->e, &b->cap, b->len + 1, sizeof *b->e))
-        return -1;
-    b->e[b->len++] = (struct bad){t, {R->m->tv[3 * t], R->m->tv[3 * t + 1], R->m->tv[3 * t + 2]},
-                                  angle};
-    if (angle >= 0)
-        R->waiting[angle]++;
-    return 0;
-}
-
-static int pop_bad(struct refine *R, struct bad *out)
-{
-    /* the first bucket with entries, by its bit: a scan over thousands of
-     * empty buckets after every insertion cost a third more time */
-    for (int w = R->from; w < (NBUCKETS + 64) / 64; w = ++R->from)
-        while (R->full[w]) {
-            int k = 64 * w + __builtin_ctzll(R->full[w]);
-            struct bucket *b = &R->q[k];
-            if (b->head < b->len) {
-                *out = b->e[b->head++];
-                if (out->angle >= 0)
-                    R->waiting[out->angle]--;
-                return 1;
-            }
-            R->full[w] &= ~((uint64_t)1 << (k % 64));
-        }
-    return 0;
-}
-
-static int still_there(const struct mesh *m, const struct bad *e)
-{
-    return !mesh_is_dead(m, e->t) && m->tv[3 * e->t] == e->v[0] &&
-           m->tv[3 * e->t + 1] == e->v[1] && m->tv[3 * e->t + 2] == e->v[2];
+    return queue_push(&R->queue, R->m, t, k, angle);
 }
 
 /* ---- encroachment ------------------------------------------------------- */
@@ -675,7 +396,7 @@ static int encroaches(const struct refine *R, const double *a, const double *b,
     double dot = ax * bx + ay * by;
     if (dot >= 0)
         return 0;
-    if (!R->lens)
+    if (!R->P->lens)
         return 1;
     /* angle at x above 120 degrees: cos < -1/2 */
     return dot * dot > 0.25 * (ax * ax + ay * ay) * (bx * bx + by * by);
@@ -683,10 +404,19 @@ static int encroaches(const struct refine *R, const double *a, const double *b,
 
 static int push_enc(struct refine *R, int a, int b, int forced)
 {
-    if (grow((void **)&R->enc, &R->enc_cap, R->nenc + 1, sizeof *R->enc))
+    if (gdr_grow((void **)&R->enc, &R->enc_cap, R->nenc + 1, sizeof *R->enc))
         return -1;
     R->enc[R->nenc++] = (struct enc){a, b, forced};
     return 0;
+}
+
+/* Does x see a-b at more than the angle whose squared cosine is cos2 (and
+ * more than 90 degrees)? */
+static int in_lens(const double *a, const double *b, const double *x, double cos2)
+{
+    double ax = a[0] - x[0], ay = a[1] - x[1], bx = b[0] - x[0], by = b[1] - x[1];
+    double dot = ax * bx + ay * by;
+    return dot < 0 && dot * dot > cos2 * (ax * ax + ay * ay) * (bx * bx + by * by);
 }
 
 /* Queue the subsegment at slot sl if a domain apex next to it encroaches. */
@@ -702,11 +432,17 @@ static int check_subsegment(struct refine *R, int sl)
     int sides[2][2] = {{t, i}, {slot_tri(o), slot_corner(o)}};
     for (int k = 0; k < 2; k++) {
         int tt = sides[k][0];
-        if (!in_domain(m, tt))
+        if (!mesh_in_domain(m, tt))
             continue;
         int w = m->tv[3 * tt + sides[k][1]];
-        if (encroaches(R, pa, pb, mesh_point(m, w)) && !arm_against_arm(R, a, b, w))
+        if (encroaches(R, pa, pb, mesh_point(m, w)) && !arms_against_arm(&R->arms, a, b, w)) {
+            /* a vertex on a feature apart from a-b leaves it whole until a
+             * candidate encroaches too (encroach.h) */
+            if (R->P->lazy && !arms_meets(&R->arms, a, b, w) &&
+                !in_lens(pa, pb, mesh_point(m, w), R->lens_cos2))
+                return encroach_add(&R->occupied, a, b, pa, pb, &R->stats->occupied_circles);
             return push_enc(R, a, b, 0);
+        }
     }
     return 0;
 }
@@ -718,7 +454,7 @@ static int after_insert(struct refine *R)
     struct insert_scratch *s = R->s;
     for (int k = 0; k < s->ncreated; k++) {
         int t = s->cavity[k];
-        if (!in_domain(R->m, t))
+        if (!mesh_in_domain(R->m, t))
             continue;
         if (push_bad(R, t))
             return -1;
@@ -757,23 +493,82 @@ static int custom_segment(struct refine *R, int sl, const struct place_segment *
     return 1;
 }
 
+/* Is x a vertex present before refinement where two subsegments meet? */
+static int is_corner(const struct refine_arms *A, int x)
+{
+    return x < A->nverts0 && A->dir_start[x + 1] - A->dir_start[x] >= 2;
+}
+
+/*
+ * Above the proof, a subsegment a-b at a corner x (a or b, an input vertex
+ * where segments meet) is split at the distance from x of the nearest
+ * vertex on another segment at x, when that lies within [1/4, 3/4] of the
+ * subsegment: the parameter of that point, or 0 if there is none.  Split
+ * at midpoints (or anywhere in an interval), two arms of a corner keep the
+ * ratio of their lengths, a power of two times that of the input's arms;
+ * at an obtuse corner most ratios make the corner triangle skinny again at
+ * every level, and refinement ping-pongs between the arms down to the
+ * guard (a pentagon's 100.9-degree corner at -q32: 183 triangles, an edge
+ * of 5.8e-10).  Equal arms make a corner triangle with angles
+ * (180 - corner) / 2.  (Shells, as at small angles, also equalise, but
+ * move points off the midpoints everywhere and grow meshes: slots.poly
+ * -q33 114 -> 181.)  Only with -p: on a point set's hull the midpoints of
+ * dyadic coordinates are exact and keep the mesh exactly convex.
+ */
+static double matched_split(struct refine *R, int a, int b)
+{
+    struct mesh *m = R->m;
+    const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
+    double len = sqrt(geom_dist2(pa, pb)), best = 0, bestoff = INFINITY;
+    for (int e = 0; e < 2; e++) {
+        int x = e ? b : a, y = e ? a : b;
+        if (!is_corner(&R->arms, x))
+            continue;
+        int corner, t = insert_triangle_at(m, R->s, x, &corner);
+        for (int start = t, guard = 0; t != MESH_NONE && guard <= m->ntris; guard++) {
+            int u = m->tv[3 * t + mesh_next(corner)];
+            int sl = 3 * t + mesh_prev(corner); /* edge x-u */
+            const double *px = mesh_point(m, x), *py = mesh_point(m, y);
+            const double *pu = u != MESH_INFINITE ? mesh_point(m, u) : px;
+            /* the angle yxu: obtuse, and below 180 - 2 theta, where equal
+             * arms make good corner triangles and unequal ones may not */
+            double c = ((py[0] - px[0]) * (pu[0] - px[0]) + (py[1] - px[1]) * (pu[1] - px[1])) /
+                       sqrt(geom_dist2(px, py) * geom_dist2(px, pu));
+            if (u != MESH_INFINITE && u != y && m->tseg[sl] != MESH_NONE && c < 0 &&
+                c > -cos(2 * R->P->theta)) {
+                double d = sqrt(geom_dist2(px, pu));
+                double off = fabs(d / len - 0.5);
+                if (off <= 0.25 && off < bestoff)
+                    bestoff = off, best = e ? 1 - d / len : d / len;
+            }
+            int nx = m->tn[3 * t + mesh_next(corner)];
+            t = slot_tri(nx);
+            corner = mesh_next(slot_corner(nx));
+            if (t == start)
+                break;
+        }
+    }
+    return best;
+}
+
 enum { SPLIT_DONE = 0, SPLIT_SKIPPED = 1, SPLIT_NOMEM = -1 };
 
 static int split_subsegment(struct refine *R, int a, int b)
 {
     struct mesh *m = R->m;
-    const struct gdr_options *opts = R->r->opts;
+    int no_steiner = R->P->no_steiner;
     int sl = insert_find_edge(m, R->s, a, b);
     if (sl == MESH_NONE || m->tseg[sl] == MESH_NONE)
         return SPLIT_SKIPPED; /* already split */
     /* -YY: no Steiner point on any segment; -Y: none on the boundary */
     int o = m->tn[sl];
-    int boundary = !in_domain(m, slot_tri(sl)) || !in_domain(m, slot_tri(o));
-    if (opts->no_steiner_boundary >= 2 || (opts->no_steiner_boundary == 1 && boundary)) {
+    int boundary = !mesh_in_domain(m, slot_tri(sl)) || !mesh_in_domain(m, slot_tri(o));
+    if (no_steiner >= 2 || (no_steiner == 1 && boundary)) {
         R->stats->unsplittable++;
+        R->unsplit_why = UNSPLIT_SWITCH;
         return SPLIT_SKIPPED;
     }
-    int ca = corner_class(R, a, b), cb = corner_class(R, b, a);
+    int ca = arms_corner_class(&R->arms, a, b), cb = arms_corner_class(&R->arms, b, a);
     /* copies: add_vertex below may move the vertex array (a retried split
      * would read freed memory through pointers into it) */
     const double pa[2] = {mesh_point(m, a)[0], mesh_point(m, a)[1]};
@@ -783,7 +578,7 @@ static int split_subsegment(struct refine *R, int a, int b)
     if (ca == CLASS_SMALL || cb == CLASS_SMALL) {
         /* concentric shells round the apex: a power of two near |s|/2 */
         int from_a = ca == CLASS_SMALL;
-        double len = sqrt(dist2(pa, pb));
+        double len = sqrt(geom_dist2(pa, pb));
         int e;
         double f = frexp(0.5 * len, &e); /* 0.5 len = f 2^e, f in [0.5, 1) */
         double d = ldexp(1.0, f < 0.70710678118654752 ? e - 1 : e);
@@ -791,10 +586,15 @@ static int split_subsegment(struct refine *R, int a, int b)
         if (ca == CLASS_SMALL && cb == CLASS_SMALL)
             tau = 0.5;
         type = VT_SHELL;
+    } else if (!R->P->theory && R->P->sin2_theta > 0 && R->r->opts->poly &&
+               (tau = matched_split(R, a, b)) > 0) {
+        type = ca == CLASS_RIGHT || cb == CLASS_RIGHT ? VT_C : VT_B;
     } else if (ca == CLASS_RIGHT || cb == CLASS_RIGHT) {
+        tau = 0.5;
         type = VT_C;
     } else {
-        struct place_segment ps = {pa, pb, 0.5 * (1 - R->delta1)};
+        tau = 0.5;
+        struct place_segment ps = {pa, pb, 0.5 * (1 - R->P->delta1)};
         int proposed = 1;
         if (R->custom)
             proposed = custom_segment(R, sl, &ps, &tau);
@@ -808,7 +608,7 @@ static int split_subsegment(struct refine *R, int a, int b)
     }
     /* the arms the point belongs to: those of the initial subsegment */
     int on0, on1;
-    initial_subsegment(R, a, b, &on0, &on1);
+    arms_initial_subsegment(&R->arms, a, b, &on0, &on1);
     /*
      * A point placed on a segment is rounded: it lies on the edge or just
      * beside it, and next to a flat triangle between two nearly collinear
@@ -819,15 +619,30 @@ static int split_subsegment(struct refine *R, int a, int b)
      */
     static const double nudge[] = {0, 0.01, -0.01, 0.02, -0.02, 0.05, -0.05, 0.1, -0.1};
     double p[2];
-    int r = INSERT_FAILED, v = -1;
+    int r = INSERT_FAILED, v = -1, why = UNSPLIT_PLACE;
     for (size_t k = 0; k < sizeof nudge / sizeof nudge[0] && r == INSERT_FAILED; k++) {
         double t = tau + nudge[k];
         if (!(t > 0.2 && t < 0.8))
             continue;
         p[0] = pa[0] + t * (pb[0] - pa[0]);
         p[1] = pa[1] + t * (pb[1] - pa[1]);
-        if ((p[0] == pa[0] && p[1] == pa[1]) || (p[0] == pb[0] && p[1] == pb[1]))
+        if ((p[0] == pa[0] && p[1] == pa[1]) || (p[0] == pb[0] && p[1] == pb[1])) {
+            why = UNSPLIT_PRECISION;
             break; /* too short for double precision */
+        }
+        /* an input segment short beside its coordinates' magnitude (3.6e-6
+         * at 236): its split points round off its line by more than 1e-12
+         * of its length, and the mesh would no longer follow the segment
+         * as a checker can tell; leave it (the triangles it keeps below
+         * the bound end the run with exit 8).  Not a point set's hull: it
+         * is no input segment, nothing asks the mesh to follow it. */
+        double off = R->r->opts->poly && m->tseg[sl] < R->r->in->nsegments
+                         ? pred_orient2d(pa, pb, p)
+                         : 0;
+        if (fabs(off) > 1e-12 * geom_dist2(pa, pb)) {
+            why = UNSPLIT_PRECISION;
+            break;
+        }
         int t0 = holds(m, slot_tri(sl), p) ? slot_tri(sl)
                  : holds(m, slot_tri(m->tn[sl]), p) ? slot_tri(m->tn[sl]) : MESH_NONE;
         /* On an oblique hull edge the rounded point may fall just outside,
@@ -847,7 +662,7 @@ static int split_subsegment(struct refine *R, int a, int b)
         }
         if (t0 == MESH_NONE)
             continue;
-        double d2 = dist2(p, pa) < dist2(p, pb) ? dist2(p, pa) : dist2(p, pb);
+        double d2 = geom_dist2(p, pa) < geom_dist2(p, pb) ? geom_dist2(p, pa) : geom_dist2(p, pb);
         if (d2 < R->tiny2 || below_precision(R, p, d2)) {
             R->guarded = 1;
             return SPLIT_SKIPPED;
@@ -865,9 +680,11 @@ static int split_subsegment(struct refine *R, int a, int b)
         return SPLIT_NOMEM;
     if (r != INSERT_OK) {
         R->stats->unsplittable++;
+        R->unsplit_why = why;
         return SPLIT_SKIPPED;
     }
     R->steiner++;
+    encroach_remove(&R->occupied, a, b, pa, pb);
     if (type == VT_B)
         R->stats->type_b++;
     else if (type == VT_C)
@@ -882,8 +699,8 @@ static int split_subsegment(struct refine *R, int a, int b)
  * bounds ask for. */
 static int at_triangle_limit(struct refine *R)
 {
-    long limit = R->r->opts->max_triangles;
-    if (limit > 0 && (long)R->m->nlive + 2 > limit)
+    long limit = R->P->max_triangles;
+    if (limit != REFINE_UNLIMITED && (long)R->m->nlive + 2 > limit)
         R->limited = 1;
     return R->limited;
 }
@@ -903,21 +720,29 @@ static int drain_segments(struct refine *R)
 
 /* ---- a bad triangle ------------------------------------------------------ */
 
-/* The apex of the small input angle whose rule protects triangle t, or -1. */
-static int protected_triangle(const struct refine *R, int t)
-{
-    const struct mesh *m = R->m;
-    const int *tv = m->tv + 3 * t;
-    double l[3];
-    for (int i = 0; i < 3; i++)
-        l[i] = dist2(mesh_point(m, tv[mesh_next(i)]), mesh_point(m, tv[mesh_prev(i)]));
-    int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
-    /* the apex itself and a point of its arms, or points of two different
-     * arms of it -- not two points of one arm */
-    return across_small_angle(R, tv[mesh_next(k)], tv[mesh_prev(k)]);
-}
 
 enum { TRI_DONE = 0, TRI_REQUEUE = 1, TRI_DROPPED = 2, TRI_NOMEM = -1 };
+
+struct lazy_ctx {
+    struct refine *R;
+    int found, nomem;
+};
+
+/* An occupied circle holds the candidate: queue its subsegment if it is
+ * still one.  (Searching for the edge may reuse the scratch's walk state,
+ * never its cavity.) */
+static int lazy_hit(void *ctx, int a, int b)
+{
+    struct lazy_ctx *lc = ctx;
+    struct refine *R = lc->R;
+    int sl = insert_find_edge(R->m, R->s, a, b);
+    if (sl == MESH_NONE || R->m->tseg[sl] == MESH_NONE)
+        return 0;
+    if (push_enc(R, a, b, 1))
+        return -1;
+    lc->found++;
+    return 0;
+}
 
 /* Ask the program's strategy about triangle t, in world coordinates.
  * Returns 1 with its proposal in p (internal coordinates), 0 if it
@@ -931,14 +756,15 @@ static int custom_triangle(struct refine *R, int t, const struct place_triangle 
     bt.shortest = pt->shortest;
     bt.centre[0] = ldexp(pt->centre[0], e), bt.centre[1] = ldexp(pt->centre[1], e);
     bt.radius = ldexp(pt->radius, e);
-    bt.region_radius = ldexp(pt->region, e);
+    bt.region_radius = ldexp(pt->region_radius, e);
     double off[2];
     place_offcentre(pt, off);
     bt.offcentre[0] = ldexp(off[0], e), bt.offcentre[1] = ldexp(off[1], e);
-    bt.min_angle = R->sin2_bound > 0 ? R->r->opts->min_angle : 0;
+    bt.min_angle = R->P->sin2_theta > 0 ? R->P->theta_degrees : 0;
     double bound = area_bound_at(R, R->m->treg[t]);
     bt.max_area = bound > 0 ? ldexp(bound, 2 * e) : 0;
-    bt.in_theory = R->theory;
+    bt.in_theory = R->P->theory;
+    bt.region_reach = ldexp(selection_radius(pt->sel), e);
     double out[2] = {NAN, NAN};
     if (R->custom->triangle(R->custom->user, &bt, &R->view, out) != 0)
         return 0;
@@ -953,14 +779,25 @@ static int refine_triangle(struct refine *R, int t)
     const double *c0 = mesh_point(m, tv[0]), *c1 = mesh_point(m, tv[1]), *c2 = mesh_point(m, tv[2]);
     struct place_triangle pt;
     pt.corner[0] = c0, pt.corner[1] = c1, pt.corner[2] = c2;
-    double l[3] = {dist2(c1, c2), dist2(c2, c0), dist2(c0, c1)};
-    pt.shortest = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
-    circumcentre(c0, c1, c2, pt.centre);
-    pt.radius = sqrt(dist2(pt.centre, c0));
-    pt.region = pt.radius * (1 - R->delta2);
-    pt.min_angle = R->theta;
-    pt.offcentre = R->offcot;
-    pt.theory = R->theory;
+    double l[3] = {geom_dist2(c1, c2), geom_dist2(c2, c0), geom_dist2(c0, c1)};
+    pt.shortest = geom_shortest(l);
+    geom_circumcentre(c0, c1, c2, pt.centre);
+    pt.radius = sqrt(geom_dist2(pt.centre, c0));
+    pt.region_radius = pt.radius * (1 - R->P->delta2);
+    pt.theta = R->P->theta;
+    pt.offcentre_cot = R->P->offcentre_cot;
+    pt.in_theory = R->P->theory;
+    /* the selection region; p^ is the newer end of the shortest edge
+     * (either end when both are vertices refinement started with) */
+    struct selection sel;
+    {
+        int va = tv[(pt.shortest + 1) % 3], vb = tv[(pt.shortest + 2) % 3];
+        int input = va < R->arms.nverts0 && vb < R->arms.nverts0;
+        selection_init(&sel, R->P->region, R->P->theory, pt.centre, pt.radius, mesh_point(m, va),
+                       mesh_point(m, vb), input || va > vb, input || vb > va, R->P->rho,
+                       R->P->delta2);
+    }
+    pt.sel = &sel;
     pt.view = NULL;
     /* Strategies that look around (and the program's own) may propose a
      * point the insertion then refuses: those retry with the centre. */
@@ -969,6 +806,7 @@ static int refine_triangle(struct refine *R, int t)
         if (strategy_view_at(&R->view, t))
             return TRI_NOMEM;
         pt.view = &R->view;
+        R->view.sel = &sel;
     }
 
     double p[2];
@@ -977,16 +815,16 @@ static int refine_triangle(struct refine *R, int t)
         proposed = custom_triangle(R, t, &pt, p);
     else
         R->strategy->triangle(&R->place, &pt, p);
+    R->view.sel = NULL; /* sel lives on this stack frame */
     double dx = p[0] - pt.centre[0], dy = p[1] - pt.centre[1], d = sqrt(dx * dx + dy * dy);
     if (!proposed || !(d == d) || !isfinite(p[0]) || !isfinite(p[1])) {
         R->stats->fallbacks++;
         p[0] = pt.centre[0], p[1] = pt.centre[1];
-    } else if (R->theory && d > pt.region) {
-        /* outside the selection circle: the nearest point of it */
+    } else if (R->P->theory && !selection_contains(&sel, p)) {
+        /* outside the selection region: its farthest point towards c */
         R->stats->fallbacks++;
-        double k = d > 0 ? pt.region / d : 0;
-        p[0] = pt.centre[0] + dx * k, p[1] = pt.centre[1] + dy * k;
-    } else if (!R->theory && !(d < pt.radius)) {
+        selection_pull(&sel, p);
+    } else if (!R->P->theory && !(d < pt.radius)) {
         /* no proof to confine it, but it must be in the circumdisk: a point
          * beyond it could lie anywhere, splitting far segments */
         R->stats->fallbacks++;
@@ -1033,6 +871,12 @@ retry:;
             found++;
         }
     }
+    /* ... and subsegments whose circles another vertex occupies already:
+     * not always on the cavity's boundary */
+    struct lazy_ctx lc = {R, 0, 0};
+    if (encroach_find(&R->occupied, p, lazy_hit, &lc) < 0)
+        return TRI_NOMEM;
+    found += lc.found;
     if (found) {
         R->stats->rejected++;
         return TRI_REQUEUE;
@@ -1047,6 +891,10 @@ retry:;
     int v = add_vertex(R, p, VT_A, -1, -1);
     if (v < 0)
         return TRI_NOMEM;
+    /* the proof's promise: every Type-A point lies in its region */
+    assert(!R->P->theory || selection_contains(&sel, p));
+    if (R->P->theory && !selection_in_circle(&sel, p))
+        R->stats->extended_points++;
     attributes_in_triangle(R, v, where);
     /* The cavity is not star-shaped only through rounding near segments:
      * then the point goes in by flips. */
@@ -1062,36 +910,178 @@ retry:;
     return after_insert(R) ? TRI_NOMEM : TRI_DONE;
 }
 
-/* Tell the user where a small input angle keeps triangles below the bound:
- * the apex (in the caller's coordinates and numbering) and the angle. */
-static void report_small_angle(struct refine *R, int apex)
+
+/* ---- what the mesh owes at the end ------------------------------------------ */
+
+/* Is the skinny triangle t forced by a small input angle, as
+ * tools/meshcheck decides it: its shortest edge joins points of two arms of
+ * one small angle (the apex and the arms' far ends count), or its smallest
+ * angle is at an apex and no larger than a small input angle there? */
+static int excused(const struct refine *R, int t)
 {
-    const struct gdr_options *o = R->r->opts;
-    if (!o->message)
-        return;
-    /* atan2, not acos: a cosine rounds to 1 below about 1e-8 radians */
-    double best = 4;
-    for (int k = R->dir_start[apex]; k < R->dir_start[apex + 1]; k++)
-        for (int j = R->dir_start[apex]; j < R->dir_start[apex + 1]; j++)
-            if (j != k) {
-                const double *u = R->dir + 2 * k, *w = R->dir + 2 * j;
-                double a = atan2(fabs(u[0] * w[1] - u[1] * w[0]), u[0] * w[0] + u[1] * w[1]);
-                if (a < best)
-                    best = a;
+    if (arms_protected_triangle(&R->arms, t) >= 0)
+        return 1;
+    const struct mesh *m = R->m;
+    const int *tv = m->tv + 3 * t;
+    double l[3];
+    for (int i = 0; i < 3; i++)
+        l[i] = geom_dist2(mesh_point(m, tv[mesh_next(i)]), mesh_point(m, tv[mesh_prev(i)]));
+    int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+    int p = tv[mesh_next(k)], q = tv[mesh_prev(k)], x = tv[k];
+    /* candidate apexes: p, q, the apexes of their arms, their far ends */
+    int cand[8], n = 0;
+    for (int i = 0; i < 2; i++) {
+        int v = i ? q : p;
+        if (v < R->arms.nverts0) {
+            cand[n++] = v;
+            if (R->arms.dir_start[v + 1] - R->arms.dir_start[v] > 0)
+                for (int j = R->arms.dir_start[v]; j < R->arms.dir_start[v + 1] && n < 8; j++)
+                    cand[n++] = R->arms.dir_owner[R->arms.dir_twin[j]];
+        } else {
+            for (int j = 0; j < 2 && n < 8; j++)
+                if (R->arms.on[2 * v + j] >= 0)
+                    cand[n++] = R->arms.dir_owner[R->arms.on[2 * v + j]];
+        }
+    }
+    for (int i = 0; i < n; i++)
+        if (arms_apart_at(&R->arms, p, q, cand[i]))
+            return 1;
+    /* the smallest angle (opposite the shortest edge) at an apex x */
+    if (x >= R->arms.nverts0)
+        return 0;
+    const double *px = mesh_point(m, x), *pp = mesh_point(m, p), *pq = mesh_point(m, q);
+    double ux = pp[0] - px[0], uy = pp[1] - px[1], vx = pq[0] - px[0], vy = pq[1] - px[1];
+    double c = (ux * vx + uy * vy) / sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
+    for (int a = R->arms.dir_start[x]; a < R->arms.dir_start[x + 1]; a++)
+        for (int b = R->arms.dir_start[x]; b < a; b++) {
+            double ci = R->arms.dir[2 * a] * R->arms.dir[2 * b] + R->arms.dir[2 * a + 1] * R->arms.dir[2 * b + 1];
+            if (ci > 0.5 && c >= ci * (1 - 1e-12))
+                return 1;
+        }
+    return 0;
+}
+
+/* After the loop, with nothing stopping it: count the triangles that miss
+ * the bounds with no small input angle to excuse them, and say where the
+ * first is and why (exit 8 then, not 0). */
+static long unmet_bounds(struct refine *R)
+{
+    struct mesh *m = R->m;
+    long n = 0;
+    int first = -1;
+    for (int t = 0; t < m->ntris; t++) {
+        if (!mesh_in_domain(m, t))
+            continue;
+        int bad = badness(R, t, NULL);
+        if (!bad || (bad <= NBUCKETS && !too_big(R, t) && excused(R, t)))
+            continue;
+        if (first < 0)
+            first = t;
+        n++;
+    }
+    if (n > 0) {
+        const int *tv = m->tv + 3 * first;
+        int e = R->r->exponent;
+        const double *a = mesh_point(m, tv[0]), *b = mesh_point(m, tv[1]),
+                     *c = mesh_point(m, tv[2]);
+        char msg[1024];
+        snprintf(msg, sizeof msg,
+                 "%ld triangle%s miss%s the bounds with no small input angle to excuse "
+                 "%s, the first with corners (%.17g, %.17g), (%.17g, %.17g), (%.17g, %.17g): %s",
+                 n, n == 1 ? "" : "s", n == 1 ? "es" : "", n == 1 ? "it" : "them",
+                 ldexp(a[0], e), ldexp(a[1], e), ldexp(b[0], e), ldexp(b[1], e),
+                 ldexp(c[0], e), ldexp(c[1], e),
+                 R->unsplit_why == UNSPLIT_SWITCH
+                     ? "-Y/-YY forbids the segment splits that would mend it"
+                 : R->unsplit_why == UNSPLIT_PRECISION
+                     ? "a segment next to it is too short beside its coordinates' magnitude "
+                       "for double precision: its split points would round off its line"
+                 : R->unsplit_why == UNSPLIT_PLACE
+                     ? "a split point of a segment next to it rounds outside the triangles "
+                       "on either side of the segment"
+                     : "its Steiner point could not be inserted");
+        warn_add(R->P->warn, WARN_UNMET, 0, "%s", msg);
+    }
+    return n;
+}
+
+/* ---- the guard's scale ------------------------------------------------------ */
+
+/* Distance^2 from p to the segment a-b. */
+static double seg_dist2(const double *a, const double *b, const double *p)
+{
+    double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+    double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double q[2] = {a[0] + t * dx, a[1] + t * dy};
+    return geom_dist2(p, q);
+}
+
+/*
+ * A lower bound on lfs over the domain, squared, from the triangulation
+ * before refinement.  The two nearest disjoint features are two vertices
+ * or a vertex and a segment; two nearest vertices see each other across an
+ * empty diametral disk, so they are joined by an edge; a vertex nearest to
+ * a segment is, in the constrained Delaunay triangulation, the apex of a
+ * triangle on that segment (or nearer to a vertex, which an edge gives).
+ * Half the smallest of those distances bounds lfs below (lfs at a point
+ * midway between the two features).
+ */
+static double lfs_lower_bound2(const struct refine *R)
+{
+    const struct mesh *m = R->m;
+    double best = INFINITY;
+    for (int t = 0; t < m->ntris; t++) {
+        if (mesh_is_dead(m, t) || mesh_is_ghost(m, t))
+            continue;
+        for (int i = 0; i < 3; i++) {
+            const double *a = mesh_point(m, m->tv[3 * t + mesh_next(i)]);
+            const double *b = mesh_point(m, m->tv[3 * t + mesh_prev(i)]);
+            const double *w = mesh_point(m, m->tv[3 * t + i]);
+            double d = geom_dist2(a, b);
+            if (m->tseg[3 * t + i] != MESH_NONE) {
+                double h = seg_dist2(a, b, w);
+                if (h < d)
+                    d = h;
             }
-    double deg = best * (180 / 3.14159265358979323846);
-    const double *p = mesh_point(R->m, apex);
-    int e = R->r->exponent, orig = R->m->orig[apex];
-    char msg[256], where[64];
-    if (orig >= 0)
-        snprintf(where, sizeof where, "vertex %d", orig + R->r->in->first_index);
-    else
-        snprintf(where, sizeof where, "the crossing of two segments");
-    snprintf(msg, sizeof msg,
-             "an input angle of %.3g degrees at %s (%.17g, %.17g) is below 60 "
-             "degrees: the triangles it forces there are left below the angle bound",
-             deg, where, ldexp(p[0], e), ldexp(p[1], e));
-    o->message(o->message_context, msg);
+            if (d < best)
+                best = d;
+        }
+    }
+    return 0.25 * best;
+}
+
+/*
+ * D = max(D_A, D_B, D_C) of Theorem 6.4 (the lower bounds after (6.17)),
+ * when the proof covers this run: the bound within it, every input angle
+ * above 60 degrees.  Then every inserted point has R(p) >= lfs(p) / D;
+ * 0 when the proof does not apply.
+ */
+static double proof_constant(const struct refine *R)
+{
+    if (!R->P->theory || R->P->sin2_theta <= 0)
+        return 0;
+    double cmax = -1; /* cos of the smallest input angle */
+    for (int v = 0; v < R->arms.nverts0; v++)
+        for (int k = R->arms.dir_start[v]; k < R->arms.dir_start[v + 1]; k++)
+            for (int j = R->arms.dir_start[v]; j < k; j++) {
+                double c = R->arms.dir[2 * k] * R->arms.dir[2 * j] + R->arms.dir[2 * k + 1] * R->arms.dir[2 * j + 1];
+                if (c > cmax)
+                    cmax = c;
+            }
+    if (cmax >= 0.5 - 1e-12)
+        return 0; /* a small input angle: shells, no theorem */
+    double rho = 1 / (2 * sqrt(R->P->sin2_theta)), d1 = R->P->delta1, d2 = R->P->delta2;
+    double s2 = sqrt(2.0);
+    if (!(rho * d2 > s2 && rho * d1 * d2 > s2))
+        return 0;
+    double da = (2 - d2) * rho / (rho * d2 - 1);
+    double x = ((2 - d2) * rho * d1 + 2 - d1) / (rho * d1 * d2 - s2);
+    double y = ((2 - d2) * rho + 1) / (rho * d2 - s2);
+    da = fmax(da, fmax(x, y));
+    double db = (s2 * da + 2 - d1) / d1;
+    double dc = fmax(cmax > 0 ? 1 / (1 - 2 * cmax) : 1, s2 * da + 1);
+    return fmax(da, fmax(db, dc));
 }
 
 /* ---- the loop ------------------------------------------------------------ */
@@ -1102,92 +1092,68 @@ static void report_small_angle(struct refine *R, int apex)
  * wait: every other triangle already meets it. */
 static void report_progress(const struct refine *R)
 {
-    const struct gdr_options *o = R->r->opts;
+    const struct refine_params *o = R->P;
     double worst = 0;
     int k = 0;
-    while (k < NPROGRESS && R->waiting[k] == 0)
+    while (k < NPROGRESS && R->queue.waiting[k] == 0)
         k++;
-    if (k < NPROGRESS && R->sin2_bound > 0) {
-        double s2 = (k + 0.5) / NPROGRESS * R->sin2_bound;
-        worst = asin(sqrt(s2)) * (180 / 3.14159265358979323846);
-    } else if (R->sin2_bound > 0) {
-        worst = R->theta * (180 / 3.14159265358979323846); /* only area work left */
+    if (k < NPROGRESS && o->sin2_theta > 0) {
+        double s2 = (k + 0.5) / NPROGRESS * o->sin2_theta;
+        worst = asin(sqrt(s2)) * (180 / GEOM_PI);
+    } else if (o->sin2_theta > 0) {
+        worst = o->theta * (180 / GEOM_PI); /* only area work left */
     }
     o->progress(o->progress_context, "refining", (long)R->m->nlive, worst);
 }
 
+void refine_params_free(struct refine_params *p)
+{
+    gdr_free(p->region_area);
+    p->region_area = NULL;
+    p->nregion_area = 0;
+}
+
 static void refine_free(struct refine *R)
 {
-    for (int k = 0; R->q && k <= NBUCKETS; k++)
-        gdr_free(R->q[k].e);
-    gdr_free(R->q);
+    queue_free(&R->queue);
     gdr_free(R->enc);
     gdr_free(R->vtype); /* NULL once handed to the run */
-    gdr_free(R->on);
-    gdr_free(R->dir_start);
-    gdr_free(R->dir);
-    gdr_free(R->dir_class);
-    gdr_free(R->dir_owner);
-    gdr_free(R->dir_twin);
-    gdr_free(R->region_area);
+    arms_free(&R->arms);
     gdr_free(R->reported);
+    encroach_free(&R->occupied);
     strategy_view_free(&R->view);
 }
 
-enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_error *err)
+enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
+                            struct gdr_stats *stats, struct gdr_error *err)
 {
-    const struct gdr_options *opts = r->opts;
     const struct gdr_input *in = r->in;
     struct refine R;
     memset(&R, 0, sizeof R);
     R.r = r;
+    R.P = P;
     R.m = &r->mesh;
     R.s = &r->scratch;
     R.stats = stats;
-    R.custom = opts->custom_strategy;
-    struct gdr_strategy zone; /* -Mz: the boundary-zone strategy (zone.c) */
-    if (!R.custom && opts->strategy == 'z') {
-        if (zone_strategy(opts->zone, &zone) != 0)
-            return run_fail(err, GDR_ERR_USAGE, "%s", ZONE_NEEDED);
-        R.custom = &zone;
+    R.custom = P->custom;
+    R.strategy = P->strategy;
+    R.place.rng = P->rng_seed;
+    R.cap = P->max_steiner != REFINE_UNLIMITED ? P->max_steiner : INT32_MAX / 8;
+    R.lens_cos2 = 1; /* within the proof, or no angle bound: no lens */
+    /* Above the proof, a vertex apart from a subsegment that sees it at more
+     * than 180 - 2 theta splits it (Triangle's lens); within it, none does.
+     * Measured against all splitting at once and none (examples, Triangle's
+     * samples; geometric means of the counts over Triangle's): q25 1.035
+     * (1.093 at once, 1.037 none), q30 1.021 (1.029, 1.035), q33 1.014
+     * (1.001, 1.018); q20 1.001 (none: 1.000). */
+    if (!P->theory && P->sin2_theta > 0) {
+        double c = cos(3.14159265358979323846 - 2 * P->theta);
+        R.lens_cos2 = c * c;
     }
-    R.strategy = place_find(opts->strategy && opts->strategy != '@' && opts->strategy != 'z'
-                            ? opts->strategy : 'o');
-    if (!R.strategy)
-        return run_fail(err, GDR_ERR_USAGE, "unknown placement strategy -M%c", opts->strategy);
-    R.place.rng = 0x5DEECE66Dull ^ (uint64_t)opts->seed;
-    R.lens = opts->conforming_delaunay ? 0 : r->lens;
-    R.offcot = INFINITY; /* no angle bound: off-centres are circumcentres */
-    if (opts->quality && opts->min_angle > 0) {
-        R.theta = opts->min_angle * (3.14159265358979323846 / 180);
-        double s = sin(R.theta);
-        R.sin2_bound = s * s;
-        R.offcot = cos(R.theta / 2) / sin(R.theta / 2);
-    }
-    /* Selection parameters (validated by gdr_triangulate). */
-    R.delta2 = r->delta2;
-    R.delta1 = r->delta1;
-    R.theory = r->theory;
-    if (opts->area_limit && opts->max_area > 0)
-        R.area_bound = ldexp(opts->max_area, -2 * r->exponent);
-    if (opts->area_from_input) {
-        /* bare -a: regional bounds, or per previous triangle with -r */
-        int nreg = opts->refine ? in->ntriangles : in->nregions;
-        R.nregion_area = nreg + 1;
-        R.region_area = gdr_calloc((size_t)nreg + 1, sizeof(double));
-        if (!R.region_area)
-            return run_fail(err, GDR_ERR_NOMEM, "out of memory");
-        for (int k = 0; k < nreg; k++) {
-            double a = opts->refine ? (in->triangle_areas ? in->triangle_areas[k] : -1)
-                                    : in->regions[4 * (size_t)k + 3];
-            R.region_area[k + 1] = a > 0 ? ldexp(a, -2 * r->exponent) : 0;
-        }
-    }
-    R.cap = opts->max_steiner >= 0 ? opts->max_steiner : INT32_MAX / 8;
+    encroach_init(&R.occupied);
     enum gdr_status st = GDR_OK;
-    if (!(R.q = gdr_calloc((size_t)NBUCKETS + 1, sizeof *R.q)) || setup_corners(&R) ||
-        setup_attributes(&R) ||
-        !(R.reported = gdr_calloc((size_t)R.nverts0 + 1, 1))) {
+    if (queue_init(&R.queue) || setup_vertices(&R) || setup_attributes(&R) ||
+        !(R.reported = gdr_calloc((size_t)R.arms.nverts0 + 1, 1))) {
         refine_free(&R);
         return run_fail(err, GDR_ERR_NOMEM, "out of memory");
     }
@@ -1203,32 +1169,42 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
      */
     double lmin = INFINITY;
     for (int t = 0; t < m->ntris; t++)
-        if (in_domain(m, t))
+        if (mesh_in_domain(m, t))
             for (int i = 0; i < 3; i++) {
-                double d = dist2(mesh_point(m, m->tv[3 * t + mesh_next(i)]),
+                double d = geom_dist2(mesh_point(m, m->tv[3 * t + mesh_next(i)]),
                                  mesh_point(m, m->tv[3 * t + mesh_prev(i)]));
                 if (d < lmin)
                     lmin = d;
             }
-    double amin = R.area_bound > 0 ? R.area_bound : INFINITY;
-    for (int k = 1; k < R.nregion_area; k++)
-        if (R.region_area[k] > 0 && R.region_area[k] < amin)
-            amin = R.region_area[k];
-    R.tiny2 = ldexp(lmin < amin ? lmin : amin, -60);
-    strategy_view_init(&R.view, m, r->exponent, view_bad, &R, R.tiny2, R.lens);
+    double amin = P->area_bound > 0 ? P->area_bound : INFINITY;
+    for (int k = 1; k < P->nregion_area; k++)
+        if (P->region_area[k] > 0 && P->region_area[k] < amin)
+            amin = P->region_area[k];
+    /* The guard's scale is the local feature size, not the shortest edge:
+     * a vertex 1e-10 from a segment needs edges of 1e-10 next to it, and
+     * the theorem bounds edges by lfs (Theorem 6.4: R(p) >= lfs(p) / D). */
+    double lfs2 = lfs_lower_bound2(&R);
+    double dmax = proof_constant(&R);
+    double margin2 = ldexp(1.0, -60);
+    if (dmax > 0 && 4 * dmax * dmax > 1 / margin2)
+        margin2 = 1 / (4 * dmax * dmax);
+    R.proven = dmax;
+    R.tiny2 = (lfs2 < amin ? lfs2 : amin) * margin2;
+
+    strategy_view_init(&R.view, m, r->exponent, view_bad, &R, R.tiny2, P->lens);
     /* Area bounds say up front how big the mesh will be: a triangle of area
      * A under bound B becomes about 2 A / B triangles.  Refuse a request
      * beyond the limit before spending the memory on it. */
-    if (opts->max_triangles > 0 && (R.area_bound > 0 || R.nregion_area > 0)) {
+    if (P->max_triangles != REFINE_UNLIMITED && (P->area_bound > 0 || P->nregion_area > 0)) {
         double estimate = 0;
         for (int t = 0; t < m->ntris; t++) {
-            if (!in_domain(m, t))
+            if (!mesh_in_domain(m, t))
                 continue;
-            double bound = R.area_bound;
+            double bound = P->area_bound;
             int reg = m->treg[t];
-            if (reg > 0 && reg < R.nregion_area && R.region_area[reg] > 0 &&
-                (bound <= 0 || R.region_area[reg] < bound))
-                bound = R.region_area[reg];
+            if (reg > 0 && reg < P->nregion_area && P->region_area[reg] > 0 &&
+                (bound <= 0 || P->region_area[reg] < bound))
+                bound = P->region_area[reg];
             if (bound <= 0)
                 continue;
             const double *a = mesh_point(m, m->tv[3 * t]), *b = mesh_point(m, m->tv[3 * t + 1]),
@@ -1236,22 +1212,22 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
             double area = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
             estimate += 2 * area / bound;
         }
-        if (estimate > (double)opts->max_triangles) {
+        if (estimate > (double)P->max_triangles) {
             refine_free(&R);
             return run_fail(err, GDR_ERR_USAGE,
                             "the area bound asks for about %.3g triangles, more than the "
                             "limit of %ld (--max-triangles=N raises it, 0 removes it)",
-                            estimate, opts->max_triangles);
+                            estimate, P->max_triangles);
         }
     }
     /* ... and a budget: a mesh whose every edge were as short as the
      * shortest input edge (or the smallest area bound) would have about
      * domain area / that squared points; graded meshes need far fewer, so
      * GUARD_FACTOR times that is never reached by a refinement that ends. */
-    if (opts->max_steiner < 0) {
+    if (P->max_steiner == REFINE_UNLIMITED && !R.proven) {
         double area = 0;
         for (int t = 0; t < m->ntris; t++)
-            if (in_domain(m, t)) {
+            if (mesh_in_domain(m, t)) {
                 const double *a = mesh_point(m, m->tv[3 * t]), *b = mesh_point(m, m->tv[3 * t + 1]),
                              *c = mesh_point(m, m->tv[3 * t + 2]);
                 area += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
@@ -1262,12 +1238,12 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
     }
     /* Encroached subsegments first, then every bad triangle. */
     for (int t = 0; t < m->ntris && !nomem; t++)
-        if (in_domain(m, t))
+        if (mesh_in_domain(m, t))
             for (int i = 0; i < 3; i++)
                 nomem |= check_subsegment(&R, 3 * t + i) != 0;
     nomem |= drain_segments(&R) != 0;
     for (int t = 0; t < m->ntris && !nomem; t++)
-        if (in_domain(m, t))
+        if (mesh_in_domain(m, t))
             nomem |= push_bad(&R, t) != 0;
     struct bad e;
     int capped = 0; /* stopped with work left */
@@ -1281,18 +1257,19 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
             }
             continue;
         }
-        if (!pop_bad(&R, &e))
+        if (!queue_pop(&R.queue, &e))
             break;
-        int bad = still_there(m, &e) && in_domain(m, e.t) ? badness(&R, e.t, NULL) : 0;
+        int bad = queue_still_there(m, &e) && mesh_in_domain(m, e.t) ? badness(&R, e.t, NULL) : 0;
         if (!bad)
             continue;
         int apex;
-        if (R.sin2_bound > 0 && bad <= NBUCKETS && !too_big(&R, e.t) &&
-            (apex = protected_triangle(&R, e.t)) >= 0) {
+        if (P->sin2_theta > 0 && bad <= NBUCKETS && !too_big(&R, e.t) &&
+            (apex = arms_protected_triangle(&R.arms, e.t)) >= 0) {
             stats->protected_triangles++;
             if (!R.reported[apex]) {
                 R.reported[apex] = 1;
-                report_small_angle(&R, apex);
+                arms_report_small_angle(&R.arms, apex, r->exponent, in->first_index,
+                                        P->warn);
             }
             continue;
         }
@@ -1300,7 +1277,7 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
             capped = 1;
             break;
         }
-        if (opts->progress && (++iterations & 4095) == 0)
+        if (P->progress && (++iterations & 4095) == 0)
             report_progress(&R);
         long before = R.steiner;
         int res = refine_triangle(&R, e.t);
@@ -1313,31 +1290,41 @@ enum gdr_status refine_mesh(struct run *r, struct gdr_stats *stats, struct gdr_e
             nomem |= drain_segments(&R) != 0;
             if (R.steiner == before)
                 stats->unsplittable++;
-            else if (still_there(m, &e) && in_domain(m, e.t))
+            else if (queue_still_there(m, &e) && mesh_in_domain(m, e.t))
                 nomem |= push_bad(&R, e.t) != 0;
             /* (a destroyed triangle's successors were queued as created) */
         }
     }
     if (nomem)
         st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
+    else if (R.guarded && R.proven && !R.precision)
+        st = run_fail(err, GDR_ERR_INTERNAL,
+                      "the runaway guard fired inside the proven range (bound %g degrees, "
+                      "every input angle above 60): Theorem 6.4 keeps every insertion "
+                      "radius above lfs / %.4g and the guard lies below half of that; this is "
+                      "an internal error, please report it with the input",
+                      P->theta_degrees, R.proven);
     else if (R.guarded)
-        stats->stopped = 2;
-    if (R.precision && opts->message) {
+        stats->stopped = GDR_STOP_GUARD;
+    else if (!capped && (P->sin2_theta > 0 || P->area_bound > 0 || P->nregion_area > 0) &&
+             unmet_bounds(&R) > 0)
+        stats->stopped = GDR_STOP_UNMET;
+    if (R.precision) {
         char msg[400];
-        int e = r->exponent;
+        int ex = r->exponent;
         snprintf(msg, sizeof msg,
                  "refinement reached the limit of double precision near (%.17g, %.17g): "
                  "a vertex would lie closer to another than 1/16 of the spacing of "
                  "doubles there; the input has a feature (such as a segment of length "
                  "%.3g) too small for its coordinates' magnitude to be meshed to the bound",
-                 ldexp(R.precision_at[0], e), ldexp(R.precision_at[1], e),
-                 ldexp(sqrt(lmin), e));
-        opts->message(opts->message_context, msg);
+                 ldexp(R.precision_at[0], ex), ldexp(R.precision_at[1], ex),
+                 ldexp(sqrt(lmin), ex));
+        warn_add(P->warn, WARN_PRECISION, 0, "%s", msg);
     }
     else if (capped && R.limited)
-        stats->stopped = 3;
+        stats->stopped = GDR_STOP_TRIANGLES;
     else if (capped)
-        stats->stopped = opts->max_steiner >= 0 ? 1 : 2;
+        stats->stopped = P->max_steiner != REFINE_UNLIMITED ? GDR_STOP_STEINER : GDR_STOP_GUARD;
     stats->steiner_points += R.steiner;
     r->vtype = R.vtype; /* the point types, for the output */
     R.vtype = NULL;

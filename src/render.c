@@ -55,7 +55,9 @@
  * dependency tree and never to a libGL the process may have loaded (that
  * draws black images; so never link -lGL).  Missing at run time, --png is
  * GDR_ERR_UNIMPLEMENTED naming the package (libosmesa6).  The headers are
- * still needed to build (types and constants); libpng is small and linked.
+ * still needed to build (types and constants).  libpng is loaded the same
+ * way (render_png_open, libpng16.so.16), so that a run that draws nothing
+ * maps neither it nor libz.
  * The handle is opened RTLD_NODELETE: dlclose after each image drops our
  * reference but OSMesa stays mapped, so a second image reloads nothing and
  * OSMesa's never-freed list (below) is still traced to libOSMesa.so at
@@ -82,9 +84,9 @@
 
 #include "alloc.h"
 #include "gdr.h"
+#include "geom.h"
 #include "io.h"
 
-#define RENDER_PI 3.14159265358979323846
 #define RENDER_DEFAULT_WIDTH 1600
 #define RENDER_DEFAULT_HEIGHT 1200
 #define RENDER_MIN_SIZE 16
@@ -116,6 +118,7 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 #include <png.h>
+#include <setjmp.h>
 
 /* --- OSMesa, loaded at run time ------------------------------------------ */
 
@@ -302,7 +305,7 @@ static void render_disc(struct render_batch *b, double x, double y, double rad,
     int k = rad < 1.5 ? 8 : rad < 4 ? 12 : 20;
     double centre[2] = {x, y}, prev[2] = {x + rad, y};
     for (int i = 1; i <= k; i++) {
-        double a = 2 * RENDER_PI * i / k, next[2] = {x + rad * cos(a), y + rad * sin(a)};
+        double a = 2 * GEOM_PI * i / k, next[2] = {x + rad * cos(a), y + rad * sin(a)};
         render_tri(b, centre, prev, next, c);
         prev[0] = next[0];
         prev[1] = next[1];
@@ -650,7 +653,7 @@ static double render_min_angle(const double *a, const double *b, const double *c
     for (int i = 0; i < 3; i++) {
         const double *p = v[i], *q = v[(i + 1) % 3], *r = v[(i + 2) % 3];
         double ux = q[0] - p[0], uy = q[1] - p[1], wx = r[0] - p[0], wy = r[1] - p[1];
-        double ang = atan2(fabs(ux * wy - uy * wx), ux * wx + uy * wy) * (180 / RENDER_PI);
+        double ang = geom_angle(ux, uy, wx, wy) * (180 / GEOM_PI);
         best = ang < best ? ang : best;
     }
     return best;
@@ -1053,14 +1056,78 @@ static void render_legend(struct render_batch *b, const struct render_scene *sc)
 
 /* --- output -------------------------------------------------------------- */
 
+/* The libpng functions used, loaded by render_png_open (as OSMesa's). */
+#define RENDER_PNG_FUNCS(X)                                                              \
+    X(png_structp, png_create_write_struct,                                              \
+      (png_const_charp, png_voidp, png_error_ptr, png_error_ptr))                        \
+    X(png_infop, png_create_info_struct, (png_const_structrp))                          \
+    X(void, png_destroy_write_struct, (png_structpp, png_infopp))                        \
+    X(jmp_buf *, png_set_longjmp_fn, (png_structrp, png_longjmp_ptr, size_t))            \
+    X(void, png_longjmp, (png_const_structrp, int))                                      \
+    X(void, png_set_write_fn, (png_structrp, png_voidp, png_rw_ptr, png_flush_ptr))      \
+    X(void, png_set_compression_level, (png_structrp, int))                              \
+    X(void, png_set_IHDR, (png_const_structrp, png_inforp, png_uint_32, png_uint_32, int, \
+                           int, int, int, int))                                          \
+    X(void, png_set_text, (png_const_structrp, png_inforp, png_const_textp, int))        \
+    X(void, png_write_info, (png_structrp, png_const_inforp))                            \
+    X(void, png_write_image, (png_structrp, png_bytepp))                                 \
+    X(void, png_write_end, (png_structrp, png_inforp))
+
+struct render_png {
+    void *lib; /* the dlopen handle */
+#define RENDER_PNG_FIELD(ret, name, params) ret(*name) params;
+    RENDER_PNG_FUNCS(RENDER_PNG_FIELD)
+#undef RENDER_PNG_FIELD
+};
+
+static const char *const render_png_libs[] = {"libpng16.so.16", "libpng16.so"};
+
+/* Load libpng into p.  On failure p->lib is NULL and err says what to install. */
+static enum gdr_status render_png_open(struct render_png *p, struct gdr_error *err)
+{
+    char why[300] = "";
+    const char *name = NULL, *e;
+
+    memset(p, 0, sizeof *p);
+    for (size_t i = 0; i < sizeof render_png_libs / sizeof *render_png_libs; i++) {
+        name = render_png_libs[i];
+        p->lib = dlopen(name, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+        if (p->lib != NULL)
+            break;
+        e = dlerror();
+        if (i == 0)
+            snprintf(why, sizeof why, "%s", e != NULL ? e : "not found");
+    }
+    if (p->lib == NULL)
+        return io_fail(err, GDR_ERR_UNIMPLEMENTED,
+                       "--png: cannot load %s (%s): install libpng16-16 (Debian/Ubuntu) "
+                       "to write images", render_png_libs[0], why);
+#define RENDER_PNG_LOAD(ret, fn, params)                                               \
+    if ((p->fn = (ret(*) params)dlsym(p->lib, #fn)) == NULL) {                         \
+        dlclose(p->lib);                                                               \
+        p->lib = NULL;                                                                 \
+        return io_fail(err, GDR_ERR_UNIMPLEMENTED, "--png: %s has no %s", name, #fn);  \
+    }
+    RENDER_PNG_FUNCS(RENDER_PNG_LOAD)
+#undef RENDER_PNG_LOAD
+    return GDR_OK;
+}
+
 struct render_png_ctx {
+    const struct render_png *lib;
     struct io_out *o;
     char message[200];
 };
 
+/* libpng's callbacks get at the encoder through this (set and cleared in
+ * render_png_encode, on the calling thread), not through libpng's
+ * io/error pointers: fetching those would need the library again. */
+static _Thread_local struct render_png_ctx *render_png_current;
+
 static void render_png_write(png_structp png, png_bytep data, size_t len)
 {
-    struct render_png_ctx *ctx = png_get_io_ptr(png);
+    (void)png;
+    struct render_png_ctx *ctx = render_png_current;
     struct io_out *o = ctx->o;
     if (o->error != 0)
         return;
@@ -1082,9 +1149,9 @@ static void render_png_flush(png_structp png)
 
 static void render_png_error(png_structp png, png_const_charp msg)
 {
-    struct render_png_ctx *ctx = png_get_error_ptr(png);
+    struct render_png_ctx *ctx = render_png_current;
     snprintf(ctx->message, sizeof ctx->message, "%s", msg);
-    png_longjmp(png, 1);
+    ctx->lib->png_longjmp(png, 1);
 }
 
 static void render_png_warning(png_structp png, png_const_charp msg)
@@ -1097,28 +1164,33 @@ static void render_png_warning(png_structp png, png_const_charp msg)
 static int render_png_encode(struct render_png_ctx *ctx, png_bytep *rows, int w, int h,
                              png_text *text, int ntext)
 {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, render_png_error,
-                                              render_png_warning);
-    png_infop info = png != NULL ? png_create_info_struct(png) : NULL;
+    const struct render_png *P = ctx->lib;
+    render_png_current = ctx;
+    png_structp png = P->png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, render_png_error,
+                                                 render_png_warning);
+    png_infop info = png != NULL ? P->png_create_info_struct(png) : NULL;
 
     if (info == NULL) {
-        png_destroy_write_struct(&png, NULL);
+        P->png_destroy_write_struct(&png, NULL);
         snprintf(ctx->message, sizeof ctx->message, "out of memory");
+        render_png_current = NULL;
         return -1;
     }
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, &info);
+    if (setjmp(*P->png_set_longjmp_fn(png, longjmp, sizeof(jmp_buf)))) {
+        P->png_destroy_write_struct(&png, &info);
+        render_png_current = NULL;
         return -1;
     }
-    png_set_write_fn(png, ctx, render_png_write, render_png_flush);
-    png_set_compression_level(png, 9);
-    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_set_text(png, info, text, ntext);
-    png_write_info(png, info);
-    png_write_image(png, rows);
-    png_write_end(png, info);
-    png_destroy_write_struct(&png, &info);
+    P->png_set_write_fn(png, ctx, render_png_write, render_png_flush);
+    P->png_set_compression_level(png, 9);
+    P->png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
+                    PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    P->png_set_text(png, info, text, ntext);
+    P->png_write_info(png, info);
+    P->png_write_image(png, rows);
+    P->png_write_end(png, info);
+    P->png_destroy_write_struct(&png, &info);
+    render_png_current = NULL;
     return 0;
 }
 
@@ -1299,6 +1371,10 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
         if (rgb == NULL || rows == NULL)
             st = io_fail(err, GDR_ERR_NOMEM, "out of memory drawing the mesh");
     }
+    struct render_png png;
+    memset(&png, 0, sizeof png);
+    if (st == GDR_OK)
+        st = render_png_open(&png, err);
     if (st == GDR_OK)
         st = render_draw(&sc, rgb, err);
     if (st == GDR_OK)
@@ -1325,6 +1401,7 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
         }
         for (int y = 0; y < sc.height; y++)
             rows[y] = rgb + (size_t)y * (size_t)sc.width * 3;
+        ctx.lib = &png;
         ctx.o = &o;
         ctx.message[0] = '\0';
         if (render_png_encode(&ctx, rows, sc.width, sc.height, text, ntext) != 0) {
@@ -1338,6 +1415,8 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
             st = io_out_close(&o, err);
         }
     }
+    if (png.lib != NULL)
+        dlclose(png.lib);
     gdr_free(rows);
     gdr_free(rgb);
     gdr_free(sc.angles);

@@ -8,8 +8,10 @@
 #include "gdr.h"
 
 #include "cdt.h"
+#include "error.h"
 #include "insert.h"
 #include "mesh.h"
+#include "warn.h"
 
 /*
  * Constraint numbers in the store's tseg[]: 0..nsegments-1 are the input's
@@ -29,10 +31,8 @@ struct run {
     int *alias;                /* input vertex -> internal vertex (twins merged) */
     long duplicates;
     int last_overlap[2];       /* to report each overlapping pair once */
-    /* refinement parameters, validated by gdr_triangulate */
-    double delta2, delta1;     /* selection circle and interval parameters */
-    int theory;                /* theta <= 20.7 degrees: the proof applies */
-    int lens;                  /* encroachment by diametral lenses */
+    struct warn warn;          /* the run's warnings, by kind */
+    double seconds_carve;      /* carving and regions, for the stats */
     unsigned char *vtype;      /* per internal vertex: enum gdr_point_type, as
                                   refinement left it (NULL without it) */
     double *vattr;             /* with input attributes and refinement: the
@@ -44,12 +44,5 @@ struct run {
 enum gdr_status export_mesh(struct run *r, struct gdr_mesh *out,
                             struct gdr_error *err);
 
-/* Set err to status and a formatted message; returns status. */
-enum gdr_status run_fail(struct gdr_error *err, enum gdr_status status,
-                         const char *fmt, ...)
-#if defined(__GNUC__) || defined(__clang__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
 
 #endif

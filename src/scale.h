@@ -13,4 +13,7 @@
  */
 long scale_points(const double *xy, long n, double *out, int *exponent);
 
+/* out[i] = in[i] * 2^exponent for n doubles, exactly as ldexp rounds. */
+void scale_back(const double *in, long n, int exponent, double *out);
+
 #endif

@@ -33,8 +33,8 @@
 #include <string.h>
 
 #include "gdr.h"
+#include "geom.h"
 
-#define STATS_PI 3.14159265358979323846
 
 /* Upper edges of the aspect ratio bins; the last bin is unbounded. */
 static const double stats_aspect_upper[GDR_ASPECT_BINS - 1] = {
@@ -67,7 +67,7 @@ static double stats_corner_angle(const double *a, const double *b,
     double vx = c[0] - a[0], vy = c[1] - a[1];
     double dot = ux * vx + uy * vy;
     double cross = fabs(ux * vy - uy * vx);
-    double degrees = dot == 0.0 ? 90.0 : atan2(cross, dot) * (180.0 / STATS_PI);
+    double degrees = dot == 0.0 ? 90.0 : atan2(cross, dot) * (180.0 / GEOM_PI);
     const int right = GDR_ANGLE_BINS / 2 - 1; /* the "80 - 90" bin */
     int i = 0;
 
@@ -79,13 +79,6 @@ static double stats_corner_angle(const double *a, const double *b,
         i = right + 1;
     *bin = i;
     return degrees;
-}
-
-static double stats_dist2(const double *a, const double *b)
-{
-    double dx = b[0] - a[0], dy = b[1] - a[1];
-
-    return dx * dx + dy * dy;
 }
 
 /*
@@ -116,7 +109,7 @@ void gdr_quality_compute(const struct gdr_mesh *mesh, struct gdr_quality *q)
         for (k = 0; k < 3; k++)
             p[k] = mesh->points + 2 * (size_t)tri[k];
         for (k = 0; k < 3; k++)
-            len2[k] = stats_dist2(p[k], p[(k + 1) % 3]);
+            len2[k] = geom_dist2(p[k], p[(k + 1) % 3]);
         /* At the third corner: see the file comment. */
         cross = fabs((p[0][0] - p[2][0]) * (p[1][1] - p[2][1]) -
                      (p[0][1] - p[2][1]) * (p[1][0] - p[2][0]));
@@ -233,6 +226,9 @@ void gdr_stats_json(const struct gdr_mesh *mesh, const struct gdr_quality *q,
             s->theory ? "true" : "false");
     json_real(f, "delta2", s->delta2, 1);
     json_real(f, "delta1", s->delta1, 1);
+    fprintf(f, "\"region\": \"%s\", \"extended_points\": %ld, \"occupied_circles\": %ld, ",
+            s->region == GDR_REGION_CIRCLE ? "circle" : "extended", s->extended_points,
+            s->occupied_circles);
     fprintf(f, "\"crossings\": %ld, \"segment_splits\": %ld, ", s->crossings,
             s->segment_splits);
     fprintf(f, "\"type_a\": %ld, \"type_b\": %ld, \"type_c\": %ld, \"type_shell\": %ld, "

@@ -18,9 +18,11 @@
  */
 #include "strategy.h"
 
+#include "selection.h"
+
 #include "alloc.h"
 #include "predicates.h"
-#include "run.h"
+#include "error.h"
 
 #include <dlfcn.h>
 #include <math.h>
@@ -255,6 +257,14 @@ int gdr_view_cavity(const struct gdr_view *v, const double p[2], int *bad)
     return e.ncav;
 }
 
+int gdr_view_in_region(const struct gdr_view *v, const double p[2])
+{
+    if (!v || !p || !v->sel)
+        return -1;
+    double q[2] = {ldexp(p[0], -v->exponent), ldexp(p[1], -v->exponent)};
+    return selection_contains(v->sel, q);
+}
+
 /* ---- plug-ins --------------------------------------------------------- */
 
 typedef const struct gdr_strategy *(*plugin_fn)(const char *argument);
@@ -306,6 +316,20 @@ enum gdr_status gdr_strategy_load(const char *spec, const struct gdr_strategy **
         return run_fail(err, GDR_ERR_USAGE,
                         "-M@%s: the plug-in exports no function gdr_plugin_strategy "
                         "(see gdr.h, Placement strategies)", path);
+    }
+    /* the ABI it was built for, before anything of it runs */
+    const int *abi = dlsym(h, "gdr_plugin_abi");
+    if (!abi || *abi != GDR_PLUGIN_ABI) {
+        int got = abi ? *abi : 0;
+        dlclose(h);
+        if (!abi)
+            return run_fail(err, GDR_ERR_USAGE,
+                            "-M@%s: the plug-in does not say which plug-in ABI it was built "
+                            "for: rebuild it with GDR_PLUGIN_ABI_EXPORT; in its source "
+                            "(gdr.h, Placement strategies)", path);
+        return run_fail(err, GDR_ERR_USAGE,
+                        "-M@%s: the plug-in was built for plug-in ABI %d; this gdr has ABI "
+                        "%d: rebuild it against this gdr's gdr.h", path, got, GDR_PLUGIN_ABI);
     }
     const struct gdr_strategy *s = fn(arg);
     if (!s) {

@@ -33,6 +33,8 @@ struct gdr_view {
     const void *ctx;
     double tiny2;               /* closer than this to a vertex: refused */
     int lens;                   /* encroachment by lenses */
+    const struct selection *sel; /* the bad triangle's selection region while
+                                   a strategy is asked about it, else NULL */
 };
 
 /* What inserting p (internal coordinates) would do. */

@@ -107,7 +107,7 @@
 #include <string.h>
 
 #include "alloc.h"
-#include "io.h"
+#include "reader.h"
 
 #define ZONE_MAX_PIXELS (1L << 26)
 #define ZONE_MAX_POINTS (1L << 24)
@@ -450,8 +450,8 @@ static enum gdr_status zone_ridge(struct gdr_zone *z, double threshold, const ch
             int dj = ny > ZONE_S22 ? -1 : (ny < -ZONE_S22 ? 1 : 0);
             if (S(0, 0) > S(di, dj) || S(0, 0) > S(-di, -dj))
                 continue;
-            double t = -(gx * nx + gy * ny) / l;
-            double ox = t * nx / hx, oy = -t * ny / hy; /* in pixels, column / row */
+            double step = -(gx * nx + gy * ny) / l;
+            double ox = step * nx / hx, oy = -step * ny / hy; /* in pixels, column / row */
 #undef S
             if (!(fabs(ox) <= 0.5) || !(fabs(oy) <= 0.5))
                 continue;
@@ -1006,9 +1006,19 @@ static void zone_sort(struct zone_candidate *c, int n, double tie_dist)
  */
 static double zone_disk(const struct gdr_bad_triangle *t)
 {
-    if (t->in_theory || t->region_radius > 0)
+    if (t->in_theory)
+        return t->region_reach > t->region_radius ? t->region_reach : t->region_radius;
+    if (t->region_radius > 0)
         return t->region_radius;
     return 0.3 * t->radius;
+}
+
+/* Within the proof the disk holds the whole selection region, which may be
+ * smaller (E(t) reaches deep into the circumdisk only towards the shortest
+ * edge): a point must also be in it.  Without a view, the disk is all. */
+static int zone_usable(const struct gdr_bad_triangle *t, const struct gdr_view *v, const double p[2])
+{
+    return !t->in_theory || v == NULL || gdr_view_in_region(v, p) != 0;
 }
 
 /* One number to minimise: the score (in [0, 1]) inside the zone, more than
@@ -1058,7 +1068,8 @@ static void zone_polish(const struct gdr_zone *z, double p[2], const double o[2]
  * against the disk again, as rounding may have put it a hair outside.
  */
 static int zone_line_in_disk(const struct gdr_zone *z, const double o[2], double R,
-                             const double q[2], double out[2])
+                             const double q[2], double out[2],
+                             const struct gdr_bad_triangle *bt, const struct gdr_view *v)
 {
     int found = 0;
     double best = INFINITY;
@@ -1085,6 +1096,31 @@ static int zone_line_in_disk(const struct gdr_zone *z, const double o[2], double
             }
             double t = l2 > 0 ? ((q[0] - s[0]) * ex + (q[1] - s[1]) * ey) / l2 : 0;
             t = t < t0 ? t0 : (t > t1 ? t1 : t);
+            /* the region's part of [t0, t1] is one interval (it is convex):
+             * find a point of it by samples, then the one nearest t by
+             * bisection towards t */
+            double pt[2] = {s[0] + t * ex, s[1] + t * ey};
+            if (l2 > 0 && !zone_usable(bt, v, pt)) {
+                double in = -1;
+                for (int j = 0; j <= 16 && in < 0; j++) {
+                    double u = t0 + (t1 - t0) * j / 16.0;
+                    double pu[2] = {s[0] + u * ex, s[1] + u * ey};
+                    if (zone_usable(bt, v, pu))
+                        in = u;
+                }
+                if (in < 0)
+                    continue;
+                double lo = in, hi = t;
+                for (int j = 0; j < 40; j++) {
+                    double mid = 0.5 * (lo + hi);
+                    double pm[2] = {s[0] + mid * ex, s[1] + mid * ey};
+                    if (zone_usable(bt, v, pm))
+                        lo = mid;
+                    else
+                        hi = mid;
+                }
+                t = lo;
+            }
             /* the segment's own ends exactly, else a + t e */
             double p[2] = {t == 0 ? s[0] : (t == 1 ? s[2] : s[0] + t * ex),
                            t == 0 ? s[1] : (t == 1 ? s[3] : s[1] + t * ey)};
@@ -1145,17 +1181,22 @@ static int zone_triangle(void *user, const struct gdr_bad_triangle *t,
     const double *o = t->centre;
     if (!(R >= 0) || !isfinite(R))
         return 1;
-    /* the size target: the off-centre, or the disk's point nearest to it */
+    /* The size target: the off-centre, or the nearest point to it of the
+     * paper's circle (the disk without the proof).  The line is then sought
+     * in the whole region.  Measured (tools/zone_figures.py, polyline zone,
+     * -q10/15/20): targeting the off-centre itself in E(t) gave 38/84/103
+     * crossing edges, this 23/65/108 (the circle alone: 31/58/105). */
     double target[2] = {t->offcentre[0], t->offcentre[1]};
     double dx = target[0] - o[0], dy = target[1] - o[1], d = sqrt(dx * dx + dy * dy);
-    if (!(d <= R)) {
-        double k = d > 0 && isfinite(d) ? R / d : 0;
+    double RT = t->in_theory ? t->region_radius * (1 - 1e-9) : R;
+    if (!(d <= RT)) {
+        double k = d > 0 && isfinite(d) ? RT / d : 0;
         target[0] = o[0] + dx * k, target[1] = o[1] + dy * k;
     }
     /* On the centre line, if it meets the disk: edges then end on the
      * boundary instead of crossing it. */
     double on[2];
-    if (R > 0 && zone_line_in_disk(z, o, R, target, on) &&
+    if (R > 0 && zone_line_in_disk(z, o, R, target, on, t, v) &&
         (v == NULL || gdr_view_cavity(v, on, NULL) >= 0)) {
         out[0] = on[0], out[1] = on[1];
         return 0;
@@ -1175,12 +1216,13 @@ static int zone_triangle(void *user, const struct gdr_bad_triangle *t,
     double p[2] = {c[0].p[0], c[0].p[1]};
     if (R > 0)
         zone_polish(z, p, o, R);
-    if (gdr_zone_distance(z, p[0], p[1]) == 0 && (v == NULL || gdr_view_cavity(v, p, NULL) >= 0)) {
+    if (gdr_zone_distance(z, p[0], p[1]) == 0 && zone_usable(t, v, p) &&
+        (v == NULL || gdr_view_cavity(v, p, NULL) >= 0)) {
         out[0] = p[0], out[1] = p[1];
         return 0;
     }
     for (int k = 0; k < n && c[k].dist == 0; k++)
-        if (v == NULL || gdr_view_cavity(v, c[k].p, NULL) >= 0) {
+        if (zone_usable(t, v, c[k].p) && (v == NULL || gdr_view_cavity(v, c[k].p, NULL) >= 0)) {
             out[0] = c[k].p[0], out[1] = c[k].p[1];
             return 0;
         }

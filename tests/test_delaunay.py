@@ -245,12 +245,16 @@ def test_exact_duplicates_are_merged_and_named(tmp_path):
     copies = [(200, 5), (201, 17), (202, 5), (203, 199)]   # (new index, original)
     for _, original in copies:
         points.append(points[original])
-    # Without -Q: whether -Q also silences this warning is not this test's
-    # business (tests/cli/delaunay.cases pins that).
-    tris, proc = mesh(tmp_path, points, args=())
+    # -V lists every duplicate; by default one line says how many there are
+    # (tests/cli/delaunay.cases pins what -Q does).
+    tris, proc = mesh(tmp_path, points, args=("-V",))
     for new, original in copies:
         expected = f"vertex {new + 1} duplicates vertex {original + 1}"
         assert expected in proc.stderr, describe(proc)
+    _, proc = mesh(tmp_path, points, args=())
+    warnings = [ln for ln in proc.stderr.splitlines() if ln.startswith("gdr: warning:")]
+    assert len(warnings) == 1 and warnings[0].startswith(
+        f"gdr: warning: {len(copies)} input vertices duplicate others"), describe(proc)
     used = {v for t in tris for v in t}
     assert not used & {new for new, _ in copies}, "a merged duplicate is used by a triangle"
     compare_with_triangle(points[:200], tris)

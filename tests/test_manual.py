@@ -311,6 +311,32 @@ def test_readme_switch_table_agrees_with_usage(gdr):
     assert not wrong, "\n".join(wrong)
 
 
+def usage_long_options(gdr_binary):
+    """The long options `gdr -h` lists, in its order (without the "--")."""
+    out = subprocess.run([str(gdr_binary), "-h"], capture_output=True, text=True,
+                         timeout=30).stdout
+    assert "\nlong options:\n" in out, out
+    return [re.match(r"  --([a-z-]+)", ln).group(1)
+            for ln in out.split("\nlong options:\n")[1].splitlines() if ln.startswith("  --")]
+
+
+def test_long_options_agree_with_usage_manual_and_readme(gdr):
+    """-h, the manual's .It Fl -name items and the README's option table list
+    the same long options, and each one -h lists is accepted by the parser."""
+    listed = usage_long_options(gdr)
+    assert len(listed) == 14 and len(set(listed)) == len(listed), listed
+    man = re.findall(r"^\.It Fl -([a-z-]+)", MAN.read_text(), re.M)
+    assert sorted(set(man)) == sorted(listed), (man, listed)
+    table = README.read_text().split("| `--stats=FILE`")[1].split("\n\n")[0]
+    readme = set(re.findall(r"`--([a-z-]+)", "`--stats=FILE`" + table))
+    assert readme == set(listed), (sorted(readme), listed)
+    out = subprocess.run([str(gdr), "--frobnicate"], capture_output=True, text=True, timeout=30)
+    assert out.returncode == 1 and "unknown option --frobnicate" in out.stderr
+    for name in listed:
+        out = subprocess.run([str(gdr), f"--{name}"], capture_output=True, text=True, timeout=30)
+        assert "unknown option" not in out.stderr, (name, out.stderr)
+
+
 # -- the examples --------------------------------------------------------------
 
 def test_examples_are_reproducible(tmp_path):

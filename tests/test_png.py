@@ -280,7 +280,8 @@ def test_bad_size_is_a_usage_error(tmp_path, value):
     assert not list(tmp_path.glob("*.png"))
 
 
-@pytest.mark.parametrize("value", ["1,2,3", "1,1,0,2", "0,0,1,x"])
+@pytest.mark.parametrize("value", ["1,2,3", "1,1,0,2", "0,0,1,x", "-inf,0,1,1", "0,0,inf,1",
+                                   "0x0,0,1,1", "0,0,0x1p1,1", "nan,0,1,1", "0,0,1,1,"])
 def test_bad_view_is_a_usage_error(tmp_path, value):
     (tmp_path / "square_hole.poly").write_bytes((EXAMPLES / "pslg" / "square_hole.poly").read_bytes())
     proc = run_gdr(["-Qp", "--png", f"--view={value}", "square_hole.poly"], tmp_path)

@@ -379,11 +379,19 @@ def test_general_position_inputs_give_triangles_triangles(tmp_path):
 
 
 def test_crossings_are_reported(tmp_path):
+    """One summary line by default (and with -Q); -V lists each crossing."""
     path = copy_input("crossing", tmp_path)
-    proc = run_gdr(["-p", path.name], tmp_path)
-    assert proc.returncode == 0, describe(proc)
-    assert proc.stderr.count("cross") == 3, describe(proc)
-    meshcheck("crossing.1", "--poly", "crossing.poly", cwd=tmp_path)
+    for switches, lines in (["-p"], 1), (["-pQ"], 1), (["-pV"], 3):
+        proc = run_gdr(switches + [path.name], tmp_path)
+        assert proc.returncode == 0, describe(proc)
+        said = [ln for ln in proc.stderr.splitlines()
+                if ln.startswith("gdr: warning:") and "cross" in ln]
+        assert len(said) == lines, describe(proc)
+        if lines == 1:
+            assert said[0].startswith("gdr: warning: 3 segment crossings"), describe(proc)
+        else:
+            assert all("cross; a vertex was inserted" in ln for ln in said), describe(proc)
+        meshcheck("crossing.1", "--poly", "crossing.poly", cwd=tmp_path)
 
 
 @pytest.mark.parametrize("name", TRIANGLE_SAMPLES + ["box"])

@@ -9,7 +9,7 @@ gdr then sees the whole file as one line.  Runtime: well under a second.
 
 import pytest
 
-from conftest import describe, run_gdr
+from conftest import describe, meshcheck, read_node, run_gdr
 
 NODE = b"3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n"
 POLY = b"3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n"
@@ -54,9 +54,16 @@ def test_cr_only_longer_than_a_line_can_be(tmp_path):
 
 
 def test_crlf_and_trailing_crs_are_still_read(tmp_path):
-    (tmp_path / "in.node").write_bytes(NODE.replace(b"\n", b"\r\r\n"))
-    proc = run_gdr("-Q in.node", tmp_path)
-    assert proc.returncode == 0, describe(proc)
+    """The same vertices, so the same mesh, as the LF file."""
+    meshes = []
+    for name, data in (("lf", NODE), ("crlf", NODE.replace(b"\n", b"\r\r\n"))):
+        (tmp_path / f"{name}.node").write_bytes(data)
+        proc = run_gdr(f"-Q {name}.node", tmp_path)
+        assert proc.returncode == 0, describe(proc)
+        meshcheck(tmp_path / f"{name}.1", "--points", tmp_path / "lf.node")
+        meshes.append([(tmp_path / f"{name}.1.{ext}").read_bytes().split(b"\n# Generated")[0]
+                       for ext in ("node", "ele")])
+    assert meshes[0] == meshes[1]
 
 
 def test_a_line_over_the_limit_names_the_limit(tmp_path):
@@ -71,6 +78,9 @@ def test_a_line_at_the_limit_is_read(tmp_path):
     (tmp_path / "in.node").write_bytes(data)
     proc = run_gdr("-Q in.node", tmp_path)
     assert proc.returncode == 0, describe(proc)
+    _, points, _, _ = read_node(tmp_path / "in.1.node")
+    assert points == [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]
+    meshcheck(tmp_path / "in.1", "--points", tmp_path / "in.1.node")
 
 
 def test_a_bom_in_an_area_file(tmp_path):

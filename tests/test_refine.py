@@ -46,7 +46,8 @@ from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
-from conftest import MESHCHECK, REPO, describe, meshcheck, need, run_gdr
+from conftest import (MESHCHECK, REPO, describe, meshcheck, need, read_node, run_gdr,
+                      write_node)
 from test_pslg import (CORPUS, SHARED, Poly, copy_input, domain_faces, input_path,
                        read_mesh)
 
@@ -391,3 +392,22 @@ def test_conforming_delaunay_is_truly_delaunay(tmp_path):
             for extra in (["--poly", path.name], []):
                 status, out, err = _checker(extra + [f"{path.stem}.1"], folder)
                 assert status == 0, f"{name} {sw} {extra}: {out[-1500:]}{err[-500:]}"
+
+
+def test_steiner_points_count_the_created_vertices_also_with_j(tmp_path):
+    """stats.steiner_points counts the vertices gdr created: the same with
+    -j (which leaves out an unused input vertex, here a duplicate) as
+    without, and, without -j, the output's vertices minus the input's."""
+    square = [(0, 0), (1, 0), (1, 1), (0, 1), (0.25, 0.5), (0.25, 0.5)]
+    write_node(tmp_path / "dup.node", square)
+    stats = {}
+    for sw in ("-Qq30", "-Qjq30"):
+        proc = run_gdr([sw, "--stats=-", "dup.node"], tmp_path)
+        assert proc.returncode == 0, describe(proc)
+        stats[sw] = json.loads(proc.stdout)
+        meshcheck(tmp_path / "dup.1", "--points", tmp_path / "dup.node", "--min-angle", 30)
+        if sw == "-Qq30":
+            nodes = read_node(tmp_path / "dup.1.node")
+            created = len(nodes[1]) - len(square)
+    assert stats["-Qq30"]["steiner_points"] == created > 0
+    assert stats["-Qjq30"]["steiner_points"] == created

@@ -162,13 +162,16 @@ def test_long_option_is_the_switch(plugins, tmp_path):
 @pytest.mark.parametrize("spec, message", [
     ("{dir}/missing.so", "cannot load the plug-in"),
     ("{no_symbol}", "exports no function gdr_plugin_strategy"),
+    ("{bad_abi}", "built for plug-in ABI 2; this gdr has ABI 1"),
+    ("{no_abi}", "does not say which plug-in ABI it was built for"),
     ("{myplace}:oops", "refused the argument \"oops\""),
     ("", "needs a plug-in file"),
     ("myplace.so", "give the plug-in as a path"),
 ])
 def test_plugin_errors(plugins, tmp_path, spec, message):
     shutil.copy(REPO / "examples" / "gear.poly", tmp_path)
-    spec = spec.format(dir=tmp_path, no_symbol=plugins["no_symbol"], myplace=plugins["myplace"])
+    spec = spec.format(dir=tmp_path, no_symbol=plugins["no_symbol"], myplace=plugins["myplace"],
+                       bad_abi=plugins["bad_abi"], no_abi=plugins["no_abi"])
     proc = run_gdr(["-pq", f"-M@{spec}", "gear.poly"], tmp_path)
     assert proc.returncode == 1, describe(proc)
     assert message in proc.stderr and proc.stderr.startswith("gdr: "), describe(proc)

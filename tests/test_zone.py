@@ -90,17 +90,20 @@ def test_more_vertices_in_the_zone_fewer_edges_across_the_line(measured, kind, a
 
 
 @pytest.mark.parametrize("kind", ["pgm", "line"])
-def test_at_20_degrees_the_disk_is_too_small_to_matter(measured, kind):
-    """At -q20 the selection disk is 1.6% of the circumradius: -Mz cannot do
-    much better than -Mc, nor much worse; the differences are the noise of
-    other choices (measured with the shortest-edge-first queue: shares 4.0 ->
-    3.7% for the image, 3.5 -> 3.4% for the polylines; crossings 99 -> 106
-    and 99 -> 102; with the worst-angle-first queue before it they went the
-    other way, 2.6 -> 2.9%, 111 -> 103).  Documented, not hidden."""
+def test_at_20_degrees_the_extended_region_reaches_the_line(measured, kind):
+    """At -q20 the paper's selection circle is 2% of the circumradius, too
+    small for -Mz to matter (gdr 0.1: crossings 99 -> 106 for the image, 99 ->
+    102 for the polylines); the extended region E(t) reaches most of the way
+    to the shortest edge, and -Mz now puts edges on the line instead of across
+    it: fewer crossings than -Mc (measured 99 -> 93 pixel crossings, 120 ->
+    108 crossings), with a few more Steiner points.  The share of Steiner
+    points in the zone falls a little (4.0 -> 3.5%, 3.5 -> 3.0%): documented,
+    not hidden."""
     c = measured(20, "c", kind)
     z = measured(20, "z", kind)
-    assert z["share_steiner"] >= 0.9 * c["share_steiner"], f"{c}\n{z}"
-    assert z[METRIC[kind]] <= 1.1 * c[METRIC[kind]], f"{c}\n{z}"
+    assert z[METRIC[kind]] < c[METRIC[kind]], f"{c}\n{z}"
+    assert z["steiner"] <= 1.05 * c["steiner"], f"{c}\n{z}"
+    assert z["share_steiner"] >= 0.8 * c["share_steiner"], f"{c}\n{z}"
 
 
 @pytest.mark.parametrize("spec", [zf.PGM_SPEC, zf.LINE_SPEC])
@@ -196,7 +199,7 @@ def test_zone_across_the_boundary_segments(tmp_path):
                                      "2\n-0.5 0.2\n1.5 0.9\n")
     for switches in ("-Qpq10a0.005Mz", "-Qpq20a0.005Mz", "-QpYq30Mz"):
         proc = mesh_square(tmp_path, "z.zone", switches)
-        assert proc.returncode in (0, 8), describe(proc)
+        assert proc.returncode == 0, describe(proc)  # every bound met, no guard or cap
         angle = switches.split("q")[1].split("a")[0].split("M")[0]
         meshcheck(tmp_path / "sq.1", "--poly", tmp_path / "sq.poly", "--min-angle",
                   angle, "-q")

@@ -5,7 +5,25 @@
     make bench BENCH_ARGS="--quick"      (about 2 minutes instead of about 12)
     tools/bench.py --driver build/cc/bench_driver --gdr ./gdr [options]
 
-The suite (issue 7).  Every size list may be "none" to skip that part.
+The suite (issues 7 and 14).  Every size list may be "none" to skip that part.
+
+  0 realistic  (issue 14, first) generated families, scalable, from fixed
+               seeds: a fractal coast around an archipelago of island holes
+               ("shoreline"), a fractal coast alone, nested contour lines
+               round 16 hills with a region seed between every two
+               (-pA), a clustered point cloud, -r of Triangle's -pq20 mesh of
+               a shoreline, area-bounded shorelines at ~10^6 and ~10^7
+               triangles, and the unit square as one row among them
+               (REALISTIC; --realistic all|quick|none|row numbers).  Time
+               and peak bytes per triangle of both; the geometric means over
+               the families (unit square apart) lead the summary.
+    sweeps     (issue 14) time per input vertex of every phase (read,
+               Delaunay, segment recovery, carving, refinement, export,
+               write: the driver's "phases") over sizes: the star polygon
+               and the shoreline at --sweep-sizes (1e4,1e5,1e6), the unit
+               square with k x k square holes and with k x k region seeds at
+               --hole-sizes holes (1e2..1e5); the slope is the time per
+               vertex at the largest size over that at the smallest.
 
   1 delaunay   N uniform random points in the unit square (numpy, fixed
                seed), switches "Q": the Delaunay triangulation, no output.
@@ -65,7 +83,11 @@ each (3), and the tables show medians.
            exists, lib otherwise, at 4*10^6.
 
 Targets (ratios gdr / Triangle of medians in the same run) are checked at
-the end, each PASS or MISS: refine 4*10^6 with output <= 0.7, without output
+the end, each PASS or MISS.  Issue 14: the realistic geometric mean <= 1;
+CDT of polygons and hole grids at >= 10^5 vertices <= 0.5; -pq20/-pq30 on
+shorelines, coasts and contours <= 0.7; point clouds and -r <= 0.7;
+area-bounded 10^6-10^7 triangles <= 0.55; every sweep's worst phase slope
+<= 1.5; peak memory per triangle <= 0.8 in every family.  Issue 7: refine 4*10^6 with output <= 0.7, without output
 <= 0.8; Delaunay 10^6 <= 0.8; memory <= 0.5 of Triangle's bytes per
 triangle; gdr's time per triangle at 10^7 within 1.3x of that at 10^5;
 5*10^7 triangles complete within 24 GiB.
@@ -182,21 +204,187 @@ def child_triangle(path, switch_list, dump="", angles="0"):
         print(json.dumps(report), flush=True)
 
 
-def write_pslg(stem, vertices, segments):
+def write_pslg(stem, vertices, segments, holes=None, regions=None):
     """<stem>.poly (Triangle's format, 1-based, %.17g so it reads back to the
     same doubles) and <stem>.npz (the same, as triangle.triangulate takes it),
-    every vertex and segment with boundary marker 1."""
+    every vertex and segment with boundary marker 1; holes (H x 2) and
+    regions (R x 4: x, y, attribute, maximum area) when given."""
     import numpy as np
     n = len(vertices)
+    holes = np.zeros((0, 2)) if holes is None else np.asarray(holes, dtype=np.float64)
+    regions = np.zeros((0, 4)) if regions is None else np.asarray(regions, dtype=np.float64)
     lines = [f"{n} 2 0 1"]
     lines += [f"{i + 1} {x!r} {y!r} 1" for i, (x, y) in enumerate(vertices.tolist())]
     lines.append(f"{len(segments)} 1")
     lines += [f"{i + 1} {a + 1} {b + 1} 1" for i, (a, b) in enumerate(segments.tolist())]
-    lines.append("0")
+    lines.append(f"{len(holes)}")
+    lines += [f"{i + 1} {x!r} {y!r}" for i, (x, y) in enumerate(holes.tolist())]
+    if len(regions):
+        lines.append(f"{len(regions)}")
+        lines += [f"{i + 1} {x!r} {y!r} {a!r} {s!r}"
+                  for i, (x, y, a, s) in enumerate(regions.tolist())]
     Path(stem + ".poly").write_text("\n".join(lines) + "\n")
-    np.savez(stem + ".npz", vertices=vertices, segments=segments.astype(np.int32),
-             vertex_markers=np.ones((n, 1), dtype=np.int32),
-             segment_markers=np.ones((len(segments), 1), dtype=np.int32))
+    arrays = dict(vertices=vertices, segments=segments.astype(np.int32),
+                  vertex_markers=np.ones((n, 1), dtype=np.int32),
+                  segment_markers=np.ones((len(segments), 1), dtype=np.int32))
+    if len(holes):
+        arrays["holes"] = holes
+    if len(regions):
+        arrays["regions"] = regions
+    np.savez(stem + ".npz", **arrays)
+
+
+# -- generated inputs (issue 14): scalable, realistic families ----------------------
+#
+# Every family is made from a fixed seed and a size n (about the number of
+# input vertices), so that a sweep over n meshes the same kind of input.
+# All are simple by construction: a polygon whose vertices have strictly
+# increasing angles around a centre and positive radii is star-shaped, hence
+# simple; islands and hills sit in disjoint discs; nested contours share
+# their angles, so contour j's chord in each angular wedge lies inside
+# contour j+1's.
+
+def fractal_radius(rng, n, beta=1.8, lo=0.55, hi=1.0):
+    """n radii of a closed fractal curve: a random spectrum with amplitude
+    k^-beta/2 (fractional Brownian motion on the circle), rescaled to
+    [lo, hi]."""
+    import numpy as np
+    k = np.arange(n // 2 + 1, dtype=np.float64)
+    amp = np.zeros_like(k)
+    amp[1:] = k[1:] ** (-beta / 2)
+    spec = amp * np.exp(2j * np.pi * rng.random(len(k)))
+    r = np.fft.irfft(spec, n)
+    r = (r - r.min()) / max(r.max() - r.min(), 1e-300)
+    return lo + (hi - lo) * r
+
+
+def ring(cx, cy, radii, angles):
+    import numpy as np
+    return np.column_stack((cx + radii * np.cos(angles), cy + radii * np.sin(angles)))
+
+
+def loop_segments(first, count):
+    import numpy as np
+    i = np.arange(count)
+    return np.column_stack((first + i, first + (i + 1) % count))
+
+
+def jittered_angles(rng, n):
+    import numpy as np
+    return 2.0 * np.pi * (np.arange(n) + 0.8 * rng.random(n)) / n
+
+
+def gen_fractal(n):
+    """A fractal coast: one star-shaped polygon of n vertices."""
+    import numpy as np
+    rng = np.random.default_rng(SEED + 2)
+    v = ring(0.0, 0.0, fractal_radius(rng, n), jittered_angles(rng, n))
+    return v, loop_segments(0, n), None, None
+
+
+def gen_shoreline(n):
+    """A coast (a third of the vertices) around an archipelago of small
+    fractal islands, 6 to 14 vertices each, every one a hole."""
+    import numpy as np
+    rng = np.random.default_rng(SEED + 3)
+    ncoast = max(64, n // 3)
+    parts = [ring(0.0, 0.0, fractal_radius(rng, ncoast), jittered_angles(rng, ncoast))]
+    segs = [loop_segments(0, ncoast)]
+    nislands = max(1, (n - ncoast) // 10)
+    # islands in the cells of a grid inside the disc of radius 0.5 (the
+    # coast stays above 0.55), each within its cell's inscribed circle
+    side = int(np.ceil(np.sqrt(nislands * 4 / np.pi))) + 1
+    cell = 1.0 / side
+    centres = [(-0.5 + (i + 0.5) * cell, -0.5 + (j + 0.5) * cell)
+               for i in range(side) for j in range(side)]
+    centres = [c for c in centres if np.hypot(*c) + cell < 0.5]
+    rng.shuffle(centres)
+    centres = centres[:nislands]
+    holes, first = [], ncoast
+    for cx, cy in centres:
+        k = int(rng.integers(6, 15))
+        size = cell * rng.uniform(0.15, 0.45)
+        cx += rng.uniform(-1, 1) * (0.45 * cell - size)
+        cy += rng.uniform(-1, 1) * (0.45 * cell - size)
+        parts.append(ring(cx, cy, size * fractal_radius(rng, k, lo=0.4), jittered_angles(rng, k)))
+        segs.append(loop_segments(first, k))
+        holes.append((cx, cy))
+        first += k
+    return np.vstack(parts), np.vstack(segs), np.array(holes), None
+
+
+def gen_contours(n):
+    """Contour lines: 16 hills in disjoint discs, each with nested closed
+    contours (fractal, sharing one set of angles per hill), inside a square;
+    one region seed between every two contours (attribute = level)."""
+    import numpy as np
+    rng = np.random.default_rng(SEED + 4)
+    hills, per_hill = 16, max(32, n // 16)
+    levels = max(2, int(round(np.sqrt(per_hill) / 4)))
+    m = max(8, per_hill // levels)
+    parts = [np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])]
+    segs, regions, first = [loop_segments(0, 4)], [(-0.99, -0.99, 0.0, -1.0)], 4
+    for h in range(hills):
+        cx, cy = -0.75 + 0.5 * (h % 4), -0.75 + 0.5 * (h // 4)
+        angles = jittered_angles(rng, m)
+        shape = fractal_radius(rng, m, beta=2.2, lo=0.6, hi=1.0)
+        step = 0.24 / levels
+        prev = None
+        for j in range(levels):
+            wobble = fractal_radius(rng, m, beta=2.0, lo=-0.3, hi=0.3)
+            r = step * (j + 1 + wobble) * shape
+            parts.append(ring(cx, cy, r, angles))
+            segs.append(loop_segments(first, m))
+            first += m
+            # the seed between contour j-1 (or the top) and contour j, on
+            # the ray of angle 0, where both have a vertex
+            inner = 0.0 if prev is None else prev[0]
+            regions.append((cx + 0.5 * (inner + r[0]) * np.cos(angles[0]),
+                            cy + 0.5 * (inner + r[0]) * np.sin(angles[0]),
+                            float(levels - j), -1.0))
+            prev = r
+    return np.vstack(parts), np.vstack(segs), None, np.array(regions)
+
+
+def gen_holes(k, seeds):
+    """The unit square with k x k small square holes (seeds "holes") or
+    inclusions with a region seed each (seeds "regions")."""
+    import numpy as np
+    parts = [np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])]
+    c = (np.arange(k) + 0.5) / k
+    cx, cy = [a.reshape(-1) for a in np.meshgrid(c, c)]
+    h = 0.25 / k
+    sq = np.stack([np.column_stack((cx - h, cy - h)), np.column_stack((cx + h, cy - h)),
+                   np.column_stack((cx + h, cy + h)), np.column_stack((cx - h, cy + h))],
+                  axis=1).reshape(-1, 2)
+    parts.append(sq)
+    segs = [loop_segments(0, 4)]
+    base = 4 + 4 * np.arange(k * k)
+    quad = np.stack([base, base + 1, base + 1, base + 2, base + 2, base + 3, base + 3, base],
+                    axis=1).reshape(-1, 2)
+    segs.append(quad)
+    centres = np.column_stack((cx, cy))
+    if seeds == "holes":
+        return np.vstack(parts), np.vstack(segs), centres, None
+    regions = np.column_stack((centres, np.arange(1, k * k + 1, dtype=np.float64),
+                               -np.ones(k * k)))
+    regions = np.vstack([[[0.5 / k, 0.02 / k, 0.0, -1.0]], regions])
+    return np.vstack(parts), np.vstack(segs), None, regions
+
+
+def gen_cloud(n):
+    """A clustered point cloud in the unit square: half uniform, half in
+    200 Gaussian clusters of varied width."""
+    import numpy as np
+    rng = np.random.default_rng(SEED + 5)
+    nu = n // 2
+    centres = rng.random((200, 2))
+    widths = 10 ** rng.uniform(-3, -1.3, 200)
+    pick = rng.integers(0, 200, n - nu)
+    clus = centres[pick] + rng.normal(size=(n - nu, 2)) * widths[pick, None]
+    clus = clus[(clus > 0.0).all(axis=1) & (clus < 1.0).all(axis=1)]
+    pts = np.unique(np.vstack([rng.random((nu, 2)), clus]), axis=0)
+    return pts[rng.permutation(len(pts))]
 
 
 def child_generate(kind, n, stem):
@@ -215,6 +403,40 @@ def child_generate(kind, n, stem):
         v = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
         i = np.arange(4)
         write_pslg(stem, v, np.column_stack((i, (i + 1) % 4)))
+    elif kind in ("fractal", "shoreline", "contours"):
+        write_pslg(stem, *{"fractal": gen_fractal, "shoreline": gen_shoreline,
+                           "contours": gen_contours}[kind](n))
+    elif kind in ("holes", "regions"):
+        # n is the number of holes (or inclusions): k x k of them
+        write_pslg(stem, *gen_holes(max(1, int(round(math.sqrt(n)))), kind))
+    elif kind == "cloud":
+        pts = gen_cloud(n)
+        pts.astype(np.float64).tofile(stem + ".bin")
+        with open(stem + ".node", "w") as f:
+            f.write(f"{len(pts)} 2 0 0\n")
+            f.write("".join(f"{i + 1} {x!r} {y!r}\n" for i, (x, y) in enumerate(pts.tolist())))
+    elif kind == "rmesh":
+        # -r: Triangle's -pq20 mesh of the shoreline of n vertices, as
+        # <stem>.node/.ele/.poly (the .poly lists its vertices as 0: they
+        # are the .node's) and <stem>.npz with the triangles
+        import triangle
+        v, s, h, _ = gen_shoreline(n)
+        mesh = triangle.triangulate({"vertices": v, "segments": s, "holes": h}, "pq20Q")
+        mv, mt = mesh["vertices"], mesh["triangles"]
+        ms = mesh.get("segments", np.zeros((0, 2), dtype=np.int32))
+        with open(stem + ".node", "w") as f:
+            f.write(f"{len(mv)} 2 0 0\n")
+            f.write("".join(f"{i + 1} {x!r} {y!r}\n" for i, (x, y) in enumerate(mv.tolist())))
+        with open(stem + ".ele", "w") as f:
+            f.write(f"{len(mt)} 3 0\n")
+            f.write("".join(f"{i + 1} {a + 1} {b + 1} {c + 1}\n"
+                            for i, (a, b, c) in enumerate(mt.tolist())))
+        with open(stem + ".poly", "w") as f:
+            f.write(f"0 2 0 0\n{len(ms)} 0\n")
+            f.write("".join(f"{i + 1} {a + 1} {b + 1}\n" for i, (a, b) in enumerate(ms.tolist())))
+            f.write("0\n")
+        np.savez(stem + ".npz", vertices=mv, triangles=mt.astype(np.int32),
+                 segments=ms.astype(np.int32))
     else:
         raise SystemExit(f"bench.py: unknown input kind {kind}")
 
@@ -355,6 +577,9 @@ def summarise(reps, floor_kb):
          "runs": reps}
     if all("seconds_write" in r for r in reps):
         s["seconds_write"] = med("seconds_write")
+    if all("phases" in r for r in reps):
+        s["phases"] = {k: statistics.median(r["phases"][k] for r in reps)
+                       for k in reps[0]["phases"]}
     return s
 
 
@@ -391,10 +616,11 @@ def say(text):
 # -- the benchmarks --------------------------------------------------------------
 
 def lib_pair(ctx, inp, switches):
+    gdr_input = (inp.get("ele") if "r" in switches else None) or inp["poly"] or inp["bin"]
     programs = {
         "triangle": lambda: run_lib([sys.executable, ctx["self"], "--child-triangle",
                                      inp["npz"] or inp["bin"], switches]),
-        "gdr": lambda: run_lib([ctx["driver"], "-s", switches, inp["poly"] or inp["bin"]]),
+        "gdr": lambda: run_lib([ctx["driver"], "-s", switches, gdr_input]),
     }
     runs = measure(programs, ctx["reps"])
     row = {name: summarise(r, ctx["floor"]) for name, r in runs.items()}
@@ -422,6 +648,106 @@ def bench_polygon(ctx, n):
     say(f"  polygon {n}: Triangle {row['triangle']['seconds']:.3f} s, gdr "
         f"{row['gdr']['seconds']:.3f} s, ratio {row['ratio_seconds']:.2f}")
     return row
+
+
+# Item 5 of issue 14: the realistic families, first in the suite.  Each is
+# (name, generator kind, size, switches, what); sizes are input vertices,
+# except for the -r and area-bounded rows, where the area bound sets the
+# output size (A given per row, for about the triangle count named).
+REALISTIC = [
+    ("shoreline", "shoreline", 10_000, "pq20Q", "coast + islands (holes), 10^4 vertices"),
+    ("shoreline", "shoreline", 100_000, "pq30Q", "coast + islands (holes), 10^5 vertices"),
+    ("fractal coast", "fractal", 10_000, "pq30Q", "fractal coast, 10^4 vertices"),
+    ("fractal coast", "fractal", 100_000, "pq20Q", "fractal coast, 10^5 vertices"),
+    ("contours", "contours", 10_000, "pAq30Q", "nested contours, region seeds, 10^4"),
+    ("contours", "contours", 100_000, "pAq20Q", "nested contours, region seeds, 10^5"),
+    ("point cloud", "cloud", 100_000, "q30Q", "clustered points, 10^5"),
+    ("point cloud", "cloud", 1_000_000, "q30Q", "clustered points, 10^6"),
+    ("-r refine", "rmesh", 10_000, "rpq30a0.0002Q", "Triangle's -pq20 shoreline mesh, ~10^4"),
+    ("-r refine", "rmesh", 10_000, "rpq30a0.000002Q", "the same, ~10^6 triangles"),
+    ("area-bounded", "shoreline", 10_000, "pq30a0.000002Q", "shoreline, ~10^6 triangles"),
+    ("area-bounded", "shoreline", 10_000, "pq30a0.0000003Q", "shoreline, ~7*10^6 triangles"),
+    ("unit square", "square", 0, "pq30a0.0000016Q", "the unit square, ~10^6 triangles"),
+]
+QUICK_REALISTIC = {0, 2, 4, 6, 8, 10, 12}
+
+
+def bench_family(ctx, label, kind, n, switches, what):
+    inp = ctx["generate"](kind, n)
+    row = {"family": label, "kind": kind, "size": n, "switches": switches, "what": what}
+    row.update(lib_pair(ctx, inp, switches))
+    g, t = row["gdr"], row["triangle"]
+    say(f"  {label} ({what}) -{switches}: {g['triangles']} / {t['triangles']} triangles, "
+        f"gdr {g['seconds']:.3f} s, Triangle {t['seconds']:.3f} s, ratio "
+        f"{row['ratio_seconds']:.2f}; bytes/triangle {g['bytes_per_triangle']:.0f} / "
+        f"{t['bytes_per_triangle']:.0f} ({row['ratio_bytes_per_triangle']:.2f})")
+    return row
+
+
+# Item 1 of issue 14: sweeps whose time per input vertex must stay flat.
+SWEEPS = [("polygon", "polygon", "pQ", "random star-shaped polygon"),
+          ("holes", "holes", "pQ", "unit square with k x k square holes"),
+          ("regions", "regions", "pAQ", "unit square with k x k region seeds"),
+          ("shoreline", "shoreline", "pQ", "coast with island holes")]
+PHASES = ["read", "delaunay", "segments", "carve", "refine", "export", "write"]
+
+
+def bench_sweep(ctx, label, kind, switches, what, sizes):
+    """gdr's phases per input vertex over sizes, and Triangle's total."""
+    rows = []
+    for n in sizes:
+        inp = ctx["generate"](kind, n)
+        row = {"sweep": label, "kind": kind, "size": n, "switches": switches, "what": what}
+        if n <= ctx["sweep_triangle_max"]:
+            row.update(lib_pair(ctx, inp, switches))
+        else:
+            # gdr alone: Triangle is superlinear on some of these (the
+            # polygon: 0.5 s at 10^4, 17 s at 10^5 vertices)
+            reps = measure({"gdr": lambda: run_lib([ctx["driver"], "-s", switches,
+                                                    inp["poly"] or inp["bin"]])}, ctx["reps"])
+            row["gdr"] = summarise(reps["gdr"], ctx["floor"])
+            row["triangle"] = {"seconds": None, "cpu_seconds": None, "triangles": None,
+                               "bytes_per_triangle": None, "status": "not run"}
+            row["ratio_seconds"] = row["ratio_cpu_seconds"] = None
+            row["ratio_bytes_per_triangle"] = None
+        g = row["gdr"]
+        pts = max(1, g["runs"][0]["points"])
+        row["input_vertices"] = pts
+        # the phases are wall time; on a loaded machine a long run is
+        # preempted and a 1 ms one is not, so each is scaled by the call's
+        # CPU / wall ratio (reading and writing, outside the call, too)
+        scale = min(1.0, g["cpu_seconds"] / g["seconds"]) if g["seconds"] else 1.0
+        row["cpu_wall_ratio"] = scale
+        row["phase_us_per_vertex"] = {k: 1e6 * v * scale / pts
+                                      for k, v in g.get("phases", {}).items()}
+        say(f"  {label} {n}: {pts} vertices, gdr {g['seconds']:.3f} s, Triangle "
+            f"{fnum(row['triangle']['seconds'], '.3f')} s, ratio "
+            f"{fnum(row['ratio_seconds'], '.2f')}; "
+            f"us/vertex " + " ".join(f"{k} {v:.2f}" for k, v in
+                                     row["phase_us_per_vertex"].items() if v >= 0.005))
+        rows.append(row)
+    # the slope: time per vertex at the largest size over that at 10^4
+    # (a phase below 10% of the total at both ends is noise, not reported)
+    # from the first size with 10^4 input vertices (the issue's range; the
+    # smallest hole grids are a millisecond, all fixed costs)
+    base = next((r for r in rows if r["input_vertices"] >= 10_000), None)
+    if base is not None and base is not rows[-1]:
+        lo, hi = base, rows[-1]
+        slope = {}
+        for k in PHASES:
+            a, b = lo["phase_us_per_vertex"].get(k, 0), hi["phase_us_per_vertex"].get(k, 0)
+            tot_a = sum(lo["phase_us_per_vertex"].values()) or 1
+            tot_b = sum(hi["phase_us_per_vertex"].values()) or 1
+            if a > 0 and (a / tot_a > 0.10 or b / tot_b > 0.10):
+                slope[k] = b / a
+        ga = lo["gdr"]["cpu_seconds"] / lo["input_vertices"]
+        gb = hi["gdr"]["cpu_seconds"] / hi["input_vertices"]
+        slope["total (CPU)"] = gb / ga
+        rows[-1]["slope"] = slope
+        rows[-1]["slope_sizes"] = [lo["input_vertices"], hi["input_vertices"]]
+        say(f"  {label}: time per vertex at {hi['input_vertices']} over "
+            f"{lo['input_vertices']}: " + ", ".join(f"{k} {v:.2f}" for k, v in slope.items()))
+    return rows
 
 
 def bench_refine(ctx, n):
@@ -635,6 +961,18 @@ def report_rows(results):
         r.update(extra or {})
         rows.append(r)
 
+    for d in results["realistic"]:
+        case = f"{d['family']} {d['size'] or ''}".strip()
+        add("realistic", case, "triangle", d["triangle"], d["switches"])
+        add("realistic", case, "gdr",
+            dict(d["gdr"], ratio_seconds=d["ratio_seconds"],
+                 ratio_bytes_per_triangle=d["ratio_bytes_per_triangle"]), d["switches"])
+    for d in results["sweeps"]:
+        case = f"{d['sweep']} {d['size']}"
+        add("sweep", case, "triangle", d["triangle"], d["switches"])
+        add("sweep", case, "gdr",
+            dict(d["gdr"], ratio_seconds=d["ratio_seconds"],
+                 ratio_bytes_per_triangle=d["ratio_bytes_per_triangle"]), d["switches"])
     for d in results["delaunay"]:
         add("1 delaunay", f"{d['points']} points", "triangle", d["triangle"], d["switches"])
         add("1 delaunay", f"{d['points']} points", "gdr",
@@ -697,8 +1035,32 @@ def print_table(rows):
             f"{fnum(r['ratio_bytes_per_triangle'], '5.2f'):>5} {tail}")
 
 
+def geomean(values):
+    values = [v for v in values if v]
+    return math.exp(sum(math.log(v) for v in values) / len(values)) if values else None
+
+
+def realistic_summary(results):
+    """Geometric means over the realistic families (the unit square apart):
+    of the time ratios, of the memory ratios, and per family."""
+    rows = [d for d in results["realistic"] if d["family"] != "unit square"]
+    fam = {}
+    for d in rows:
+        fam.setdefault(d["family"], []).append(d)
+    return {"time": geomean([d["ratio_seconds"] for d in rows]),
+            "cpu": geomean([d["ratio_cpu_seconds"] for d in rows]),
+            "memory": geomean([d["ratio_bytes_per_triangle"] for d in rows]),
+            "families": {k: {"time": geomean([d["ratio_seconds"] for d in v]),
+                             "memory": geomean([d["ratio_bytes_per_triangle"] for d in v]),
+                             "gdr_bytes_per_triangle": geomean(
+                                 [d["gdr"]["bytes_per_triangle"] for d in v]),
+                             "triangle_bytes_per_triangle": geomean(
+                                 [d["triangle"]["bytes_per_triangle"] for d in v])}
+                         for k, v in fam.items()}}
+
+
 def targets(results, ctx):
-    """Each target of issue 7: value, limit, PASS/MISS (or n/a: not run)."""
+    """Each target of issues 7 and 14: value, limit, PASS/MISS (or n/a)."""
     out = []
 
     def add(name, value, limit, how, le=True):
@@ -708,6 +1070,43 @@ def targets(results, ctx):
             verdict = "PASS" if (value <= limit if le else value >= limit) else "MISS"
         out.append({"target": name, "value": value, "limit": limit, "measure": how,
                     "verdict": verdict})
+
+    # issue 14
+    rs = realistic_summary(results)
+    add("realistic families: geometric mean time", rs["time"], 1.0,
+        "lib call, wall, gdr / Triangle, unit square excluded")
+    cdt = [d for d in results["sweeps"] if d["kind"] in ("polygon", "holes") and
+           d.get("input_vertices", 0) >= 100_000 and d["ratio_seconds"] is not None]
+    add("CDT -p of polygons and hole grids >= 1e5 vertices (worst)",
+        max((d["ratio_seconds"] for d in cdt), default=None), 0.5, "lib call, wall")
+    q = [d for d in results["realistic"] if d["kind"] in ("shoreline", "fractal", "contours")
+         and "a0" not in d["switches"]]
+    add("-pq20/-pq30 on shorelines, coasts, contours (worst)",
+        max((d["ratio_seconds"] for d in q), default=None), 0.7, "lib call, wall")
+    pc = [d for d in results["realistic"] if d["kind"] == "cloud"]
+    add("point clouds -q30 (worst)", max((d["ratio_seconds"] for d in pc), default=None), 0.7,
+        "lib call, wall")
+    rr = [d for d in results["realistic"] if d["kind"] == "rmesh"]
+    add("-r refinement (worst)", max((d["ratio_seconds"] for d in rr), default=None), 0.7,
+        "lib call, wall")
+    ab = [d for d in results["realistic"] if d["family"] == "area-bounded"]
+    add("area-bounded 1e6-1e7 triangles (worst)",
+        max((d["ratio_seconds"] for d in ab), default=None), 0.55, "lib call, wall")
+    for d in results["sweeps"]:
+        if "slope" in d:
+            worst = max(d["slope"].items(), key=lambda kv: kv[1])
+            add(f"sweep {d['sweep']}: time/vertex {d['slope_sizes'][1]} over "
+                f"{d['slope_sizes'][0]} (worst phase)", worst[1], 1.5,
+                f"phase {worst[0]} (wall scaled by CPU/wall of the call)")
+    # rows of fewer than 10^4 triangles measure pages, not the mesh
+    mem = [d for d in results["realistic"] + results["sweeps"]
+           if d["ratio_bytes_per_triangle"] is not None and d["gdr"]["triangles"] >= 10_000]
+    if mem:
+        worst = max(mem, key=lambda d: d["ratio_bytes_per_triangle"] or 0)
+        add("peak memory per triangle, every family (worst)",
+            worst["ratio_bytes_per_triangle"], 0.8,
+            f"peak RSS growth of the lib call; worst: {worst.get('family') or worst['sweep']} "
+            f"{worst['size']} -{worst['switches']}")
 
     ref = {d["target_triangles"]: d for d in results["refine"]}
     dl = {d["points"]: d for d in results["delaunay"]}
@@ -809,6 +1208,18 @@ def main():
     ap.add_argument("--reps", type=int, default=3, help="runs of each program (default 3)")
     ap.add_argument("--out", default=str(REPO / "bench" / "results.json"),
                     help="the JSON results; the CSV goes beside it (.csv)")
+    ap.add_argument("--realistic", default=None,
+                    help="the realistic families (issue 14, item 5): all (default), quick "
+                         "(one row per family), none, or comma-separated row numbers")
+    ap.add_argument("--sweep-sizes", type=parse_sizes, default=None,
+                    help="sizes of the polygon and shoreline sweeps, in vertices "
+                         "(default 1e4,1e5,1e6; quick 1e4,1e5)")
+    ap.add_argument("--hole-sizes", type=parse_sizes, default=None,
+                    help="hole and region counts of the grid sweeps "
+                         "(default 1e2,1e3,1e4,1e5; quick 1e2,1e3,1e4)")
+    ap.add_argument("--sweep-triangle-max", type=float, default=1e5,
+                    help="sweeps: Triangle runs only up to this size, gdr alone above "
+                         "(default 1e5)")
     ap.add_argument("--child-triangle", nargs="+", metavar="ARG", help=argparse.SUPPRESS)
     ap.add_argument("--child-generate", nargs=3, metavar=("KIND", "N", "STEM"),
                     help=argparse.SUPPRESS)
@@ -830,6 +1241,20 @@ def main():
         args.examples = "repo" if (args.quick or explicit_refine) else "all"
     if args.angles is None:
         args.angles = [20.0, 30.0] if args.quick else [20.0, 25.0, 30.0, 33.0]
+    if args.realistic is None:
+        args.realistic = "quick" if args.quick else "all"
+    if args.realistic == "all":
+        realistic_rows = list(range(len(REALISTIC)))
+    elif args.realistic == "quick":
+        realistic_rows = sorted(QUICK_REALISTIC)
+    elif args.realistic == "none":
+        realistic_rows = []
+    else:
+        realistic_rows = [int(k) for k in args.realistic.split(",")]
+    if args.sweep_sizes is None:
+        args.sweep_sizes = [10_000, 100_000] + ([] if args.quick else [1_000_000])
+    if args.hole_sizes is None:
+        args.hole_sizes = [100, 1000, 10_000] + ([] if args.quick else [100_000])
 
     # On Linux a child's ru_maxrss starts at the RSS of the process it was
     # forked from (execve keeps the old image's high-water mark).  The lib
@@ -854,6 +1279,7 @@ def main():
                "inherited_maxrss_floor_kb": floor_kb, "triangle_bin": triangle_bin or None,
                "strategies": strategies,
                "notes": ["-Mz is skipped: it needs a zone file (--zone)"],
+               "realistic": [], "sweeps": [],
                "delaunay": [], "polygon": [], "refine": [], "huge": [], "examples": []}
     started = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
@@ -867,17 +1293,27 @@ def main():
                                check=True)
                 made[stem] = True
             has = lambda ext: stem + ext if os.path.exists(stem + ext) else None
-            return {"bin": has(".bin"), "poly": has(".poly"), "npz": has(".npz")}
+            return {"bin": has(".bin"), "poly": has(".poly"), "npz": has(".npz"),
+                    "ele": has(".ele")}
 
         ctx = {"self": me, "driver": str(driver.resolve()),
                "gdr": str(Path(args.gdr).resolve()), "triangle_bin": triangle_bin,
                "reps": args.reps, "floor": floor_kb, "tmp": tmp, "generate": generate,
                "area_constant": args.area_constant, "memory_gib": args.memory_gib,
-               "cpu_limit": args.cpu_limit}
+               "cpu_limit": args.cpu_limit, "sweep_triangle_max": args.sweep_triangle_max}
         if not triangle_bin:
             say("note: no `triangle` program (or --no-cli): the command-line comparison "
                 "is skipped; 'with output' is lib+w (see tools/bench.py)")
         say("note: -Mz is skipped (it needs a zone file)")
+        if realistic_rows:
+            say("== realistic families (issue 14): Triangle's module against gdr's library")
+            for k in realistic_rows:
+                results["realistic"].append(bench_family(ctx, *REALISTIC[k]))
+        for label, kind, switches, what in SWEEPS:
+            sizes = args.hole_sizes if kind in ("holes", "regions") else args.sweep_sizes
+            if sizes:
+                say(f"== sweep: {what}, -{switches}, sizes {sizes}")
+                results["sweeps"] += bench_sweep(ctx, label, kind, switches, what, sizes)
         for title, sizes, fn, key in (
                 ("item 1: Delaunay of N random points, Q", args.sizes, bench_delaunay,
                  "delaunay"),
@@ -903,6 +1339,16 @@ def main():
     results["load_average_end"] = os.getloadavg()
     rows = report_rows(results)
     print_table(rows)
+    if results["realistic"]:
+        rs = realistic_summary(results)
+        results["realistic_summary"] = rs
+        say(f"\nrealistic families, geometric mean gdr / Triangle: time "
+            f"{fnum(rs['time'], '.2f')} (CPU {fnum(rs['cpu'], '.2f')}), peak memory per "
+            f"triangle {fnum(rs['memory'], '.2f')}")
+        for k, v in rs["families"].items():
+            say(f"  {k:<14} time {fnum(v['time'], '.2f')}, memory {fnum(v['memory'], '.2f')} "
+                f"({fnum(v['gdr_bytes_per_triangle'], '.0f')} vs "
+                f"{fnum(v['triangle_bytes_per_triangle'], '.0f')} bytes per triangle)")
     results["targets"] = targets(results, ctx)
     print_targets(results["targets"])
     out = Path(args.out)

@@ -8,7 +8,9 @@
  *   INPUT     POINTS.bin: 2N native doubles x0 y0 x1 y1 ... and nothing else
  *             (the Delaunay benchmark), or a Triangle .poly file (read with
  *             gdr_read_poly, which reads <base>.node itself when the .poly
- *             lists no vertices), or a .node file (gdr_read_node).
+ *             lists no vertices), or a .node file (gdr_read_node), or (-r)
+ *             an .ele file: <base>.node, <base>.ele and, with -p,
+ *             <base>.poly are read, as gdr reads them.
  *   SWITCHES  the switch string, parsed with gdr_options_parse exactly as
  *             Triangle's is by triangle.triangulate(); "Q" unless given.
  *   OUTBASE   after the call, also write OUTBASE.node and OUTBASE.ele with
@@ -41,9 +43,12 @@
  *    "triangles": T, "points": N,
  *    "output_points": M, "stopped": 0, "baseline_maxrss_kb": K0,
  *    "after_maxrss_kb": K1, "end_maxrss_kb": K2, "peak_source": "VmHWM",
- *    "status": 0, "min_angle": A}
+ *    "status": 0, "min_angle": A, "phases": {"read": R, "delaunay": D,
+ *    "segments": G, "carve": V, "refine": F, "export": E, "write": W}}
  * (the *_write figures are 0 without -w; cpu_ is CLOCK_PROCESS_CPUTIME_ID;
- * min_angle is -1 without -m).
+ * min_angle is -1 without -m; phases are wall seconds: reading the input,
+ * then gdr_stats' phases of the call -- segments is segment recovery alone,
+ * carve the holes, exterior and regions -- and the writers).
  *
  * -x runs PROGRAM with its arguments in a child (its stdout thrown away,
  * its stderr kept) and prints
@@ -281,7 +286,28 @@ int main(int argc, char **argv)
 
     struct gdr_input in;
     memset(&in, 0, sizeof in);
-    if (bench_ends_with(input, ".node")) {
+    double read0 = bench_now();
+    if (bench_ends_with(input, ".ele")) {
+        /* -r: BASE.node, BASE.ele, and with -p BASE.poly (as gdr reads them) */
+        char path[4096];
+        size_t stem = strlen(input) - 4;
+        if (stem + 6 > sizeof path) {
+            fprintf(stderr, "bench_driver: %s: name too long\n", input);
+            return 2;
+        }
+        memcpy(path, input, stem);
+        strcpy(path + stem, ".node");
+        enum gdr_status st = gdr_read_node(NULL, path, &in, &err);
+        if (st == GDR_OK)
+            st = gdr_read_ele(NULL, input, &in, &err);
+        strcpy(path + stem, ".poly");
+        if (st == GDR_OK && opts.poly)
+            st = gdr_read_poly(NULL, path, &in, &err);
+        if (st != GDR_OK) {
+            fprintf(stderr, "bench_driver: %s\n", err.message);
+            return 2;
+        }
+    } else if (bench_ends_with(input, ".node")) {
         if (gdr_read_node(NULL, input, &in, &err) != GDR_OK) {
             fprintf(stderr, "bench_driver: %s\n", err.message);
             return 2;
@@ -295,6 +321,7 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    double seconds_read = bench_now() - read0;
     long before_kb = bench_maxrss_kb();
     struct gdr_mesh mesh;
     memset(&mesh, 0, sizeof mesh);
@@ -334,10 +361,15 @@ int main(int argc, char **argv)
            "\"points\": %d, \"output_points\": %d, \"stopped\": %d, "
            "\"baseline_maxrss_kb\": %ld, \"after_maxrss_kb\": %ld, "
            "\"end_maxrss_kb\": %ld, \"peak_source\": \"%s\", \"status\": %d, "
-           "\"min_angle\": %.9g}\n",
+           "\"min_angle\": %.9g, \"phases\": {\"read\": %.9f, \"delaunay\": %.9f, "
+           "\"segments\": %.9f, \"carve\": %.9f, \"refine\": %.9f, \"export\": %.9f, "
+           "\"write\": %.9f}}\n",
            seconds, seconds_write, cpu, cpu_write, mesh.ntriangles, in.npoints, mesh.npoints,
            mesh.stats.stopped, before_kb, after_kb, end_kb,
-           bench_have_vmhwm ? "VmHWM" : "ru_maxrss", (int)status, smallest);
+           bench_have_vmhwm ? "VmHWM" : "ru_maxrss", (int)status, smallest, seconds_read,
+           mesh.stats.seconds_construct, mesh.stats.seconds_segments - mesh.stats.seconds_carve,
+           mesh.stats.seconds_carve, mesh.stats.seconds_refine, mesh.stats.seconds_export,
+           seconds_write);
     gdr_mesh_free(&mesh);
     gdr_input_free(&in);
     return 0;

@@ -2,6 +2,8 @@
  * triangle and segment, so gdr uses centres and counts the fallbacks. */
 #include "gdr.h"
 
+GDR_PLUGIN_ABI_EXPORT;
+
 static int tri(void *user, const struct gdr_bad_triangle *t, const struct gdr_view *v,
                double out[2])
 {

@@ -2,6 +2,8 @@
  * and segments.  gdr must fall back, count it, and still mesh. */
 #include "gdr.h"
 
+GDR_PLUGIN_ABI_EXPORT;
+
 #include <math.h>
 
 static int tri(void *user, const struct gdr_bad_triangle *t, const struct gdr_view *v,

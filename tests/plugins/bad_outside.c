@@ -4,6 +4,8 @@
  * the second of every three calls, a corner itself (an existing vertex). */
 #include "gdr.h"
 
+GDR_PLUGIN_ABI_EXPORT;
+
 struct state { int calls; };
 static struct state st; /* one process, one run at a time: test-only */
 

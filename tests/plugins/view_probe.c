@@ -5,6 +5,8 @@
  * it propose NaN, which the test sees as fallbacks with -Mo's counts. */
 #include "gdr.h"
 
+GDR_PLUGIN_ABI_EXPORT;
+
 #include <math.h>
 
 static int tri(void *user, const struct gdr_bad_triangle *t, const struct gdr_view *v,

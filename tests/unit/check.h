@@ -7,7 +7,8 @@
  *
  * A failed CHECK prints file:line and the expression and the test goes on, so
  * one run shows every failure.  check_report() prints the closing line
- * "<suite>: N passed, N failed" and returns the exit status.
+ * "<suite>: N passed, N failed" and returns the exit status (a failure, also
+ * when no check ran).
  */
 #ifndef GDR_TEST_CHECK_H
 #define GDR_TEST_CHECK_H
@@ -47,10 +48,13 @@ static long check_passed_, check_failed_;
                 check_failed_ == before_ ? "ok" : "FAILED");                 \
     } while (0)
 
+/* A suite that ran no check at all proves nothing: that fails too. */
 static int check_report(const char *suite)
 {
     printf("%s: %ld passed, %ld failed\n", suite, check_passed_, check_failed_);
-    return check_failed_ ? 1 : 0;
+    if (check_passed_ + check_failed_ == 0)
+        fprintf(stderr, "%s: no check ran\n", suite);
+    return check_failed_ || check_passed_ == 0 ? 1 : 0;
 }
 
 #endif

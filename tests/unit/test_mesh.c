@@ -219,6 +219,69 @@ static void test_cocircular(void)
     mesh_free(&m);
 }
 
+/* Vertex hints and insert_find_edge: after mesh_enable_vertex_hints every
+ * vertex's hint is a live triangle with it; insertions keep the hints of
+ * the vertices they touch, and whatever a hint says, mesh_vertex_hint
+ * answers only with a triangle that has the vertex.  insert_find_edge
+ * returns, for every edge, the slot where it runs b->a, from both ends
+ * and with hints or without (then by walking from other places). */
+static void test_hints_and_edge_slots(void)
+{
+    enum { N = 2000 };
+    double *xy = malloc(2 * sizeof(double) * N);
+    for (int i = 0; i < 2 * N; i++)
+        xy[i] = uniform();
+    struct mesh m;
+    struct dups d;
+    CHECK_EQ_INT(build(&m, xy, N / 2, &d), DELAUNAY_OK);
+    CHECK_EQ_INT(mesh_enable_vertex_hints(&m), 0);
+    int fresh = 1;
+    for (int v = 0; v < m.nverts; v++) {
+        int corner = -1, t = mesh_vertex_hint(&m, v, &corner);
+        fresh &= t != MESH_NONE && m.tv[3 * t + corner] == v;
+    }
+    CHECK(fresh);
+    /* the other half inserted with hints on */
+    struct insert_scratch s;
+    insert_scratch_init(&s);
+    for (int i = N / 2; i < N; i++) {
+        int v = mesh_add_vertex(&m, xy[2 * i], xy[2 * i + 1], i), twin;
+        CHECK_EQ_INT(insert_vertex(&m, v, MESH_NONE, &s, &twin), INSERT_OK);
+    }
+    check_invariants(&m, N);
+    int truthful = 1, found = 1, canonical = 1, edges = 0;
+    for (int v = 0; v < m.nverts; v++) {
+        int corner = -1, t = mesh_vertex_hint(&m, v, &corner);
+        truthful &= t == MESH_NONE || (!mesh_is_dead(&m, t) && m.tv[3 * t + corner] == v);
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) /* no hints: every lookup walks, from wherever */
+            for (int v = 0; v < m.nverts; v++)
+                m.vtri[v] = MESH_NONE;
+        for (int t = 0; t < m.ntris; t++) {
+            if (mesh_is_dead(&m, t) || mesh_is_ghost(&m, t))
+                continue;
+            for (int i = 0; i < 3; i++) {
+                int a = m.tv[3 * t + mesh_next(i)], b = m.tv[3 * t + mesh_prev(i)];
+                m.last = slot_tri(m.tn[3 * t + i]); /* walks start beside it */
+                int ab = insert_find_edge(&m, &s, a, b), ba = insert_find_edge(&m, &s, b, a);
+                found &= ab != MESH_NONE && ba != MESH_NONE;
+                /* a->b's answer runs b->a: it is the twin of this slot when
+                 * this triangle has a->b */
+                canonical &= ab == m.tn[3 * t + i] && ba == 3 * t + i;
+                edges++;
+            }
+        }
+    }
+    CHECK(truthful);
+    CHECK(found);
+    CHECK(canonical);
+    CHECK(edges > 6 * N);
+    insert_scratch_free(&s);
+    mesh_free(&m);
+    free(xy);
+}
+
 int main(void)
 {
     RUN(test_store_free_list);
@@ -227,5 +290,6 @@ int main(void)
     RUN(test_collinear_then_off_line);
     RUN(test_duplicates);
     RUN(test_cocircular);
+    RUN(test_hints_and_edge_slots);
     return check_report("mesh");
 }

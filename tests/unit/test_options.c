@@ -375,11 +375,15 @@ static void test_library_checks(void)
         CHECK(m.ntriangles >= 2);
         gdr_mesh_free(&m);
     }
-    /* delta2 = delta1 = sqrt(sqrt2/rho) for -q20, rho = 1/(2 sin 20) */
+    /* -q20, rho = 1/(2 sin 20): delta2 halfway between (3.1)'s bound sqrt2/rho
+     * and the off-centre's limit 2/(1 + sqrt(1 + (tan 10 / 0.95)^2)) (the
+     * manual's SELECTION REGIONS), delta1 = sqrt(sqrt2/(rho delta2)) */
     CHECK_EQ_INT(triangulate("-q", &m, &e), GDR_OK);
-    double rho = 1 / (2 * sin(20 * (3.14159265358979323846 / 180)));
-    double d = sqrt(sqrt(2.0) / rho);
-    CHECK(fabs(m.stats.delta2 - d) < 1e-12 && fabs(m.stats.delta1 - d) < 1e-12);
+    double th = 20 * (3.14159265358979323846 / 180), rho = 1 / (2 * sin(th));
+    double lo = sqrt(2.0) / rho, tq = tan(th / 2) / 0.95;
+    double d2 = 0.5 * (lo + 2 / (1 + sqrt(1 + tq * tq))), d1 = sqrt(lo / d2);
+    CHECK(fabs(m.stats.delta2 - d2) < 1e-12 && fabs(m.stats.delta1 - d1) < 1e-12);
+    CHECK(m.stats.region == GDR_REGION_EXTENDED);
     CHECK(m.stats.theory == 1 && m.stats.strategy == 'o');
     gdr_mesh_free(&m);
     /* above 20.70 degrees: no proof, both 1 */

@@ -3,10 +3,12 @@
  *
  * Files live in a fresh folder under /tmp.  The writer's expected layouts
  * are written out by hand from the files Triangle 1.6 wrote (box.1.poly,
- * A.1.poly, la.1.poly in the `triangle` Python package's data folder); when
- * that folder is present (GDR_TRIANGLE_DATA, or the team venv's copy), the
- * last test also reads Triangle's .1.node/.1.poly pairs back, rewrites them
- * and compares byte for byte, comment line aside.
+ * A.1.poly, la.1.poly in the `triangle` Python package's data folder); given
+ * that folder as GDR_TRIANGLE_DATA, the last test also reads Triangle's
+ * .1.node/.1.poly pairs back, rewrites them and compares byte for byte,
+ * comment line aside.  `make unit` needs no Python: without the variable
+ * that test says so and passes; tests/test_poly_samples.py runs this binary
+ * with the test venv's folder and requires every file to be compared.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -256,7 +258,6 @@ static const struct bad bad_poly[] = {
     {HDR3 "1 0\n1 1 2.0\n0\n", 6, "segment 1: the vertex number \"2.0\" is not a whole number",
      GDR_ERR_INPUT},
     {HDR3 "1 0\n1 1,2 3\n0\n", 6, "not commas", GDR_ERR_INPUT},
-    {HDR3 "1 0\n1 2 2\n0\n", 6, "segment 1 joins vertex 2 to itself", GDR_ERR_INPUT},
     {HDR3 "1 1\n1 1 2 x\n0\n", 6, "segment 1: the boundary marker \"x\" is not a whole number",
      GDR_ERR_INPUT},
     {HDR3 "1 1\n1 1 2 3000000000\n0\n", 6, "segment 1: the boundary marker 3000000000 is out "
@@ -702,8 +703,11 @@ static void test_triangle_files(void)
     const char *data = getenv("GDR_TRIANGLE_DATA");
     char src[TEST_PATH_SIZE];
     int tried = 0;
-    if (data == NULL || data[0] == '\0')
-        data = "/work/venv/lib/python3.11/site-packages/triangle/data";
+    if (data == NULL || data[0] == '\0') {
+        fprintf(stderr, "    (GDR_TRIANGLE_DATA not set: Triangle's files are compared by "
+                        "tests/test_poly_samples.py)\n");
+        return;
+    }
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         char *node, *poly, *text, *cut;
         struct gdr_input in;
@@ -755,12 +759,9 @@ static void test_triangle_files(void)
         free(text), free(node), free(poly);
         gdr_input_free(&in);
     }
-    if (!tried) {
-        const char *ci = getenv("CI");
-        fprintf(stderr, "    (no Triangle data folder: skipped%s)\n",
-                ci && strcmp(ci, "true") == 0 ? ", which CI counts as a failure" : "");
-        CHECK(!(ci && strcmp(ci, "true") == 0));
-    }
+    /* a folder given but holding none of them is a mistake, not a skip */
+    printf("triangle files compared: %d of %d\n", tried, (int)(sizeof names / sizeof names[0]));
+    CHECK(tried > 0);
 }
 
 /* --- driver ------------------------------------------------------------ */

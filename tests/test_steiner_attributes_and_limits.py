@@ -1,4 +1,5 @@
-"""Regression tests of four core fixes (refinement, export, -r rebuild).
+"""Steiner point attributes, -r with unused vertices, and the limits of
+refinement (--max-triangles, the runaway guard, double precision).
 
 1. Steiner points get linearly interpolated vertex attributes, as Triangle
    gives them (from the ends of the subsegment a point splits, barycentric in
