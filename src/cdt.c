@@ -321,8 +321,12 @@ static int split_crossing_off_edge(struct cdt *c, int sl, int v, int other, int 
  * units of the segment, strictly between its ends?  Such a vertex is on it
  * as far as its input can say (a T-junction written in decimals, a midpoint
  * rounded): the segment goes through it, instead of passing it at 10^-16
- * and forcing a sliver that no split can repair.  Four units of the largest
- * coordinate: an input point rounded once lies within half a unit.
+ * and forcing a sliver that no split can repair.  The rounding that can
+ * separate them is p's own and that of the segment's line where p projects:
+ * the ends' rounding weighted by how near p is to each.  Four units of each
+ * (an input point rounded once lies within half a unit).  A scale taken
+ * from the largest coordinate instead put a vertex 4 units from the origin
+ * "on" a segment from the origin to 10^20 (fuzz rq-1e20-nondelaunay).
  */
 static int near_segment(const double *a, const double *b, const double *p, double o)
 {
@@ -330,9 +334,10 @@ static int near_segment(const double *a, const double *b, const double *p, doubl
     double t = (p[0] - a[0]) * dx + (p[1] - a[1]) * dy;
     if (!(t > 0 && t < len2))
         return 0;
-    double big = fmax(fmax(fabs(a[0]), fabs(a[1])), fmax(fmax(fabs(b[0]), fabs(b[1])),
-                                                          fmax(fabs(p[0]), fabs(p[1]))));
-    double tol = 4 * DBL_EPSILON * big;
+    t /= len2;
+    double size_a = fmax(fabs(a[0]), fabs(a[1])), size_b = fmax(fabs(b[0]), fabs(b[1]));
+    double size_p = fmax(fabs(p[0]), fabs(p[1]));
+    double tol = 4 * DBL_EPSILON * ((1 - t) * size_a + t * size_b + size_p);
     return o * o <= tol * tol * len2;
 }
 
