@@ -551,6 +551,33 @@ static double matched_split(struct refine *R, int a, int b)
     return best;
 }
 
+/*
+ * Would point p, rounded onto a piece of input segment seg, lie off that
+ * segment's line by more than 1e-12 of its length?  Then the mesh would no
+ * longer follow the segment as a checker can tell (tools/meshcheck's band):
+ * an input segment short beside its coordinates' magnitude (3.6e-6 at
+ * 236).  The split is left (the triangles it keeps below the bound end the
+ * run with exit 8).  Measured against the input segment itself, not the
+ * piece being split: a piece 10^-5 of its coordinates long on a segment of
+ * length 1 is split as any other (a false exit 8 inside the proof).  Not a
+ * point set's hull: it is no input segment, nothing asks the mesh to
+ * follow it.
+ */
+static int off_input_segment(const struct refine *R, int seg, const double *p)
+{
+    const struct gdr_input *in = R->r->in;
+    if (!R->r->opts->poly || seg < 0 || seg >= in->nsegments)
+        return 0;
+    int e = R->r->exponent;
+    int ia = in->segments[2 * (size_t)seg], ib = in->segments[2 * (size_t)seg + 1];
+    /* the scaling by 2^-e is exact (scale.h) */
+    const double a[2] = {ldexp(in->points[2 * (size_t)ia], -e),
+                         ldexp(in->points[2 * (size_t)ia + 1], -e)};
+    const double b[2] = {ldexp(in->points[2 * (size_t)ib], -e),
+                         ldexp(in->points[2 * (size_t)ib + 1], -e)};
+    return fabs(pred_orient2d(a, b, p)) > 1e-12 * geom_dist2(a, b);
+}
+
 enum { SPLIT_DONE = 0, SPLIT_SKIPPED = 1, SPLIT_NOMEM = -1 };
 
 static int split_subsegment(struct refine *R, int a, int b)
@@ -630,16 +657,7 @@ static int split_subsegment(struct refine *R, int a, int b)
             why = UNSPLIT_PRECISION;
             break; /* too short for double precision */
         }
-        /* an input segment short beside its coordinates' magnitude (3.6e-6
-         * at 236): its split points round off its line by more than 1e-12
-         * of its length, and the mesh would no longer follow the segment
-         * as a checker can tell; leave it (the triangles it keeps below
-         * the bound end the run with exit 8).  Not a point set's hull: it
-         * is no input segment, nothing asks the mesh to follow it. */
-        double off = R->r->opts->poly && m->tseg[sl] < R->r->in->nsegments
-                         ? pred_orient2d(pa, pb, p)
-                         : 0;
-        if (fabs(off) > 1e-12 * geom_dist2(pa, pb)) {
+        if (off_input_segment(R, m->tseg[sl], p)) {
             why = UNSPLIT_PRECISION;
             break;
         }

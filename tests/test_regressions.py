@@ -1,6 +1,7 @@
 """The regression inputs of issue 16 (tests/regressions/, copied from the
-differential campaign's ../shared/regressions/): where gdr gave up, ran away
-or lied where Triangle 1.6 meshed.
+differential campaign's ../shared/regressions/, and findings of our own
+tools/differential.py runs, named in CASES): where gdr gave up, ran away or
+lied where Triangle 1.6 meshed.
 
 Each input runs with its command; the mesh goes through tools/meshcheck
 (--poly with the input PSLG, --min-angle at the bound when the run says it
@@ -61,6 +62,11 @@ CASES = [
     ("zero_length_segment.poly", "pq30", {0}, "triangle"),
     ("dup_vertex_segment.poly", "pq30", {0}, "triangle"),
     ("slow_near_collinear_cloud.node", "q30", {0}, "triangle"),
+    # differential seed 500001 (defective): a piece 2.8e-5 long at
+    # coordinates of 2 was refused as "too short for double precision"
+    # against its own length, not its input segment's
+    ("exit8_short_piece.poly", "pq20", {0}, "triangle"),
+    ("exit8_short_piece.poly", "pq20.7", {0}, "triangle"),
     ("hang_q20_overlap.poly", "pq20", {0, 8}, None),
     ("hang_q20_cross_overlap.poly", "pq20", {0, 8}, None),
 ]
