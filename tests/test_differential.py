@@ -33,7 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
 import differential  # noqa: E402
 
 SEEDS = [1, 2]
-HARD = {"invalid", "exit0-bound-unmet", "exit8-proof-regime", "timeout"}
+HARD = {"crash", "invalid", "exit0-bound-unmet", "exit8-proof-regime", "timeout"}
 
 
 def test_differential_against_triangle(capsys):
@@ -85,3 +85,18 @@ def test_campaign_detects_a_lie(tmp_path):
     labels = differential.classify("poly", "pq50", g, {"status": "ok", "triangles": 2,
                                                       "shortest": 1.0}, 90.0)
     assert "exit0-bound-unmet" in labels, (g, labels)
+
+
+def test_campaign_detects_a_crash(tmp_path):
+    """A gdr killed by a signal is a crash, a hard finding (a sanitized gdr
+    under RLIMIT_AS used to abort before main on every run, unnoticed)."""
+    fake = tmp_path / "fakegdr"
+    fake.write_text("#!/bin/sh\nkill -ABRT $$\n")
+    fake.chmod(0o755)
+    path = tmp_path / "sq.poly"
+    path.write_text("4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n"
+                    "4 4 1\n0\n")
+    g = differential.run_gdr(fake, "poly", path, "pq20", 10)
+    labels = differential.classify("poly", "pq20", g, {"status": "ok", "triangles": 2,
+                                                      "shortest": 1.0}, 90.0)
+    assert g["status"] < 0 and "crash" in labels and "crash" in HARD, (g, labels)

@@ -312,6 +312,27 @@ def limits():
     resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 
 
+def limits_without_as():
+    """For a gdr built with AddressSanitizer, which reserves terabytes of
+    address space for its shadow memory: under RLIMIT_AS it aborts before
+    main, and every run would be a crash."""
+    import resource
+    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+
+
+_sanitized = {}
+
+
+def sanitized(gdr):
+    gdr = Path(gdr)
+    if gdr not in _sanitized:
+        try:
+            _sanitized[gdr] = b"__asan_init" in gdr.read_bytes()
+        except OSError:
+            _sanitized[gdr] = False
+    return _sanitized[gdr]
+
+
 def run_triangle(kind, path, sw, timeout):
     try:
         p = subprocess.run([sys.executable, "-c", TRIANGLE_CHILD, kind, str(path), sw],
@@ -348,7 +369,8 @@ def run_gdr(gdr, kind, path, sw, timeout):
     t0 = time.monotonic()
     try:
         p = subprocess.run(args, cwd=path.parent, capture_output=True, timeout=timeout,
-                           preexec_fn=limits, text=True)
+                           preexec_fn=limits_without_as if sanitized(gdr) else limits,
+                           text=True)
     except subprocess.TimeoutExpired:
         return {"status": "timeout", "time": timeout}
     d = {"status": p.returncode, "time": time.monotonic() - t0, "stderr": p.stderr[-400:]}
@@ -399,8 +421,10 @@ def classify(kind, sw, g, t, min_angle):
         if t.get("status") == "ok":
             out.append("timeout")          # metric 3
         return out
-    if g["status"] not in (0, 2, 8):
-        out.append(f"exit{g['status']}")   # crash or internal error
+    if isinstance(g["status"], int) and g["status"] < 0:
+        out.append("crash")                # killed by a signal
+    elif g["status"] not in (0, 2, 8):
+        out.append(f"exit{g['status']}")   # internal error or undocumented status
     if g.get("check_timeout"):
         out.append("check-timeout")
     elif "valid" in g and not g["valid"]:
@@ -481,8 +505,9 @@ def summary(stats, counts):
         f"({100.0 * counts.get('count>1.3x', 0) / q:.2f}%)",
         f"5. runs with a shortest edge 100x below Triangle's: "
         f"{counts.get('short-edge-100x', 0)}",
-        f"invalid meshes: {counts.get('invalid', 0)}; crashes/internal errors: "
-        f"{sum(v for k, v in counts.items() if k.startswith('exit') and k[4:].lstrip('-').isdigit())}"
+        f"invalid meshes: {counts.get('invalid', 0)}; crashes: {counts.get('crash', 0)}; "
+        f"internal errors: "
+        f"{sum(v for k, v in counts.items() if k.startswith('exit') and k[4:].isdigit())}"
         f"; refusals where Triangle meshed: {counts.get('refused', 0)}",
     ]
     return "\n".join(lines)
