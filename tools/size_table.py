@@ -470,36 +470,34 @@ def report(results, bounds, strategies, markdown):
         first = " / ".join(ln.strip() for ln in text.strip().splitlines()[:3])
         L.append(f"- INVALID MESH: {prog} {name} q{key}: {first}")
     L.append("")
-    # per-input table
-    L.append("Triangles, " + " / ".join(["Triangle"] + progs) + " (ratio of the first gdr):")
+    def per_input(title, cell):
+        """A table of one cell per input and bound."""
+        L.append(title)
+        L.append("")
+        L.append("| Input | " + " | ".join(f"{b:g}°" for b in bounds) + " |")
+        L.append("|---|" + "---:|" * len(bounds))
+        for name, res in results.items():
+            L.append(f"| {name} | " + " | ".join(cell(res[f"{b:g}"]) for b in bounds) + " |")
+
+    def triangles(row):
+        t = count(row["triangle"])
+        gs = [count(row[p]) for p in progs]
+        mark = ["*" if row[p].get("valid") is False or row[p].get("status") not in (0,)
+                else "" for p in progs]
+        text = " / ".join([str(t)] + [f"{g}{m}" for g, m in zip(gs, mark)])
+        if t and gs[0]:
+            text += f" ({gs[0] / t:.2f})"
+        return text
+
+    def grading(row):
+        vals = [row[p].get("D") for p in ["triangle"] + progs]
+        return " / ".join("–" if v is None else f"{v:.1f}" for v in vals)
+
+    per_input("Triangles, " + " / ".join(["Triangle"] + progs) + " (ratio of the first gdr):",
+              triangles)
     L.append("")
-    L.append("| Input | " + " | ".join(f"{b:g}°" for b in bounds) + " |")
-    L.append("|---|" + "---:|" * len(bounds))
-    for name, res in results.items():
-        cells = []
-        for b in bounds:
-            row = res[f"{b:g}"]
-            t = count(row["triangle"])
-            gs = [count(row[p]) for p in progs]
-            mark = ["*" if row[p].get("valid") is False or row[p].get("status") not in (0,)
-                    else "" for p in progs]
-            text = " / ".join([str(t)] + [f"{g}{m}" for g, m in zip(gs, mark)])
-            if t and gs[0]:
-                text += f" ({gs[0] / t:.2f})"
-            cells.append(text)
-        L.append(f"| {name} | " + " | ".join(cells) + " |")
-    L.append("")
-    L.append("Grading, max D = lfs/R over output vertices, Triangle / " + " / ".join(progs) + ":")
-    L.append("")
-    L.append("| Input | " + " | ".join(f"{b:g}°" for b in bounds) + " |")
-    L.append("|---|" + "---:|" * len(bounds))
-    for name, res in results.items():
-        cells = []
-        for b in bounds:
-            row = res[f"{b:g}"]
-            vals = [row[p].get("D") for p in ["triangle"] + progs]
-            cells.append(" / ".join("–" if v is None else f"{v:.1f}" for v in vals))
-        L.append(f"| {name} | " + " | ".join(cells) + " |")
+    per_input("Grading, max D = lfs/R over output vertices, Triangle / " + " / ".join(progs) +
+              ":", grading)
     return "\n".join(L) + "\n", s
 
 
