@@ -277,6 +277,22 @@ def test_locally_fine_but_overlapping(tmp_path):
     assert_valid("--no-delaunay", write_mesh(tmp_path, pts, tris, "spiral2"))
 
 
+def test_boundary_checks_on_a_thin_diagonal_domain(tmp_path):
+    """The strips above squashed by a shear of determinant 1 onto the line
+    y = x, a million times longer than wide: the boundary grid (cells the
+    size of a typical edge; a grid of the bounding box split sqrt(m) ways
+    filed every edge of such a boundary in the same few cells) must still
+    find the overlap of the double winding, and pass the single one."""
+    def squash(pts):
+        return [(1e3 * x + 1e-3 * y, 1e3 * x + 2e-3 * y) for x, y in pts]
+    pts, tris = _polar_strip(401, [1.0, 1.5, 2.0], 4 * math.pi, closed=True)
+    b = write_mesh(tmp_path, squash(pts), tris, "thin-double")
+    rep = assert_fails("boundary-simple", "--no-delaunay", b)
+    assert rep["checks"]["orientation"] == "ok", rep["checks"]
+    pts, tris = _polar_strip(401, [1.0, 1.5, 2.0], 2 * math.pi, closed=True)
+    assert_valid("--no-delaunay", write_mesh(tmp_path, squash(pts), tris, "thin-single"))
+
+
 def test_missing_triangle_in_convex_hull(tmp_path):
     pts = [(x, y) for y in range(4) for x in range(4)]
     tris = []

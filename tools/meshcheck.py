@@ -1351,8 +1351,13 @@ def _check_boundary_simple(rep, loops, origin, dest, X, Y, base):
     vx = [X[u] for u, _, _ in segs]
     vy = [Y[u] for u, _, _ in segs]
     x0, x1, y0, y1 = min(vx), max(vx), min(vy), max(vy)
-    g = max(1, int(math.sqrt(m)))
-    hx, hy = (x1 - x0) // g + 1, (y1 - y0) // g + 1
+    # Cells about the size of a typical edge.  (Splitting the bounding box
+    # sqrt(m) ways put every edge of a thin diagonal boundary into the same
+    # few cells: m^1.5 pair tests, minutes on a near-collinear cloud.)
+    # Any cell size finds every crossing: each edge is filed in every cell
+    # it passes through, exactly.
+    ext = sorted(max(abs(X[v] - X[u]), abs(Y[v] - Y[u])) for u, v, _ in segs)
+    hx = hy = max(ext[m // 2], max(x1 - x0, y1 - y0) // (4 * m), 1)
     cells, rows = {}, {}
     for i, (u, v, _) in enumerate(segs):
         ax, ay, bx, by = X[u], Y[u], X[v], Y[v]
