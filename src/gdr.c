@@ -22,6 +22,7 @@
 #include "run.h"
 #include "scale.h"
 #include "selection.h"
+#include "strategy_list.h"
 #include "zone.h"
 
 #include <math.h>
@@ -113,13 +114,13 @@ static enum gdr_status unsupported(const struct gdr_options *o,
     if (o->user_test && !o->user_test_fn)
         return run_fail(err, GDR_ERR_USAGE,
                         "user_test is set but user_test_fn is NULL");
-    if (o->strategy == '@' && !o->custom_strategy)
+    if (strategy_kind(o->strategy) == STRATEGY_PLUGIN && !o->custom_strategy)
         return run_fail(err, GDR_ERR_USAGE,
                         "-M@%s: the plug-in is not loaded (gdr_strategy_load() gives "
                         "options.custom_strategy)", o->strategy_plugin ? o->strategy_plugin : "");
-    if (o->strategy == 'z' && !o->custom_strategy && !o->zone)
+    if (strategy_kind(o->strategy) == STRATEGY_ZONE && !o->custom_strategy && !o->zone)
         return run_fail(err, GDR_ERR_USAGE, "%s", ZONE_NEEDED);
-    if (o->strategy && o->strategy != '@' && o->strategy != 'z' && !o->custom_strategy &&
+    if (o->strategy && strategy_is_builtin(o->strategy) && !o->custom_strategy &&
         !place_find(o->strategy))
         return run_fail(err, GDR_ERR_UNIMPLEMENTED,
                         "placement strategy -M%c is not implemented yet", o->strategy);
@@ -228,13 +229,12 @@ static enum gdr_status refine_parameters(struct run *r, struct refine_params *P,
     P->max_triangles = o->max_triangles >= 0 ? o->max_triangles : REFINE_UNLIMITED;
     /* the strategy: the program's, -Mz's (zone.c), or a row of place_table */
     P->custom = o->custom_strategy;
-    if (!P->custom && o->strategy == 'z') {
+    if (!P->custom && strategy_kind(o->strategy) == STRATEGY_ZONE) {
         if (zone_strategy(o->zone, &P->zone) != 0)
             return run_fail(err, GDR_ERR_USAGE, "%s", ZONE_NEEDED);
         P->custom = &P->zone;
     }
-    P->strategy = place_find(o->strategy && o->strategy != '@' && o->strategy != 'z'
-                             ? o->strategy : 'o');
+    P->strategy = place_find(strategy_is_builtin(o->strategy) ? o->strategy : STRATEGY_DEFAULT);
     if (!P->strategy)
         return run_fail(err, GDR_ERR_USAGE, "unknown placement strategy -M%c", o->strategy);
     P->rng_seed = 0x5DEECE66Dull ^ (uint64_t)o->seed;
@@ -784,7 +784,7 @@ enum gdr_status gdr_triangulate(const struct gdr_options *opts,
         refine_params_free(&params);
         return st;
     }
-    rstats.strategy = opts->custom_strategy ? '@' : opts->strategy ? opts->strategy : 'o';
+    rstats.strategy = opts->custom_strategy ? '@' : opts->strategy ? opts->strategy : STRATEGY_DEFAULT;
     rstats.theory = params.theory;
     rstats.delta2 = params.delta2;
     rstats.delta1 = params.delta1;

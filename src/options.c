@@ -31,6 +31,7 @@
 
 #include "gdr.h"
 #include "reader.h"
+#include "strategy_list.h"
 
 enum opt_arg {
     ARG_NONE,     /* a plain letter */
@@ -122,7 +123,7 @@ enum opt_state {
     X('d', ARG_DELTAS, ST_DONE, "-d<d2>[,<d1>] ",                          \
       "GDR selection region parameters", NULL)                                \
     X('M', ARG_STRATEGY, ST_DONE, "-M<s>[seed]   ",                        \
-      "placement strategy s: c, o, r[seed], z, g, @FILE.so (default o)", NULL)
+      "placement strategy s: " STRATEGY_SYNOPSES "default " STRATEGY_DEFAULT_TEXT, NULL)
 
 struct opt_switch {
     char letter;
@@ -160,7 +161,7 @@ void gdr_options_init(struct gdr_options *opts)
     opts->max_steiner = GDR_UNLIMITED;
     opts->max_triangles = GDR_DEFAULT_MAX_TRIANGLES;
     opts->order = 1;
-    opts->strategy = 'o';
+    opts->strategy = STRATEGY_DEFAULT;
     opts->seed = 1;
     opts->delta2 = opts->delta1 = 0.0;
     opts->deltas_given = 0;
@@ -210,11 +211,30 @@ static enum gdr_status opt_number(const char **p, char letter, double *value,
     return GDR_OK;
 }
 
+/* The letters -M takes, for messages: "c, o, r, z or g" (not @, which
+ * takes a file and has messages of its own), into text (no static state:
+ * the parser runs in many threads at once). */
+static const char *strategy_letters(char text[64])
+{
+    char letters[16];
+    int n = 0;
+#define LETTER_(l, synopsis, name, kind) \
+    if (kind != STRATEGY_PLUGIN)         \
+        letters[n++] = l;
+    STRATEGY_LIST(LETTER_)
+#undef LETTER_
+    size_t len = 0;
+    text[0] = '\0';
+    for (int i = 0; i < n && len < 64; i++)
+        len += (size_t)snprintf(text + len, 64 - len, "%s%c",
+                                i == 0 ? "" : i == n - 1 ? " or " : ", ", letters[i]);
+    return text;
+}
+
 /* -M<letter>[seed], or -M@FILE[:ARG] (the rest of the string) */
 static enum gdr_status opt_strategy(struct gdr_options *opts, const char **p,
                                     struct gdr_error *err)
 {
-    static const char letters[] = "corzg";
     char s = **p;
 
     if (s == '@') {
@@ -227,18 +247,18 @@ static enum gdr_status opt_strategy(struct gdr_options *opts, const char **p,
         return GDR_OK;
     }
 
-    if (s == '\0' || strchr(letters, s) == NULL) {
-        if (s == '\0')
-            return io_fail(err, GDR_ERR_USAGE,
-                           "switch -M needs a strategy letter: c, o, r, z or g");
-        return io_fail(err, GDR_ERR_USAGE,
-                       "switch -M: unknown strategy '%c' (use c, o, r, z or g)", s);
-    }
+    char text[64];
+    if (s == '\0')
+        return io_fail(err, GDR_ERR_USAGE, "switch -M needs a strategy letter: %s",
+                       strategy_letters(text));
+    if (strategy_kind(s) < 0)
+        return io_fail(err, GDR_ERR_USAGE, "switch -M: unknown strategy '%c' (use %s)", s,
+                       strategy_letters(text));
     (*p)++;
     opts->strategy = s;
     if (**p >= '0' && **p <= '9') {
         unsigned long seed = 0;
-        if (s != 'r')
+        if (strategy_kind(s) != STRATEGY_SEEDED)
             return io_fail(err, GDR_ERR_USAGE,
                            "switch -M%c takes no number (only -Mr takes a seed)", s);
         while (**p >= '0' && **p <= '9') {

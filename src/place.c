@@ -115,16 +115,14 @@ static double random_segment(struct place_state *st, const struct place_segment 
     return 0.5 + (2 * place_uniform(st) - 1) * s->half_width;
 }
 
+/* The built-in rows of strategy_list.h (tests/unit/test_strategy.c checks
+ * that the two agree). */
 const struct place_strategy place_table[] = {
-    {'c', "centre", centre_triangle, midpoint_segment,
-     "circumcentres and midpoints (Ruppert)", 0},
-    {'o', "off-centre", offcentre_triangle, midpoint_segment,
-     "off-centres (Ungor) where nearer than the circumcentre; midpoints", 0},
-    {'r', "random", random_triangle, random_segment,
-     "uniformly random points of the selection regions (seeded)", 0},
-    {'g', "optimised", place_opt_triangle, midpoint_segment,
-     "the candidate whose cavity destroys most bad and fewest good triangles", 1},
-    {0, NULL, NULL, NULL, NULL, 0},
+    {'c', centre_triangle, midpoint_segment, 0},    /* circumcentres, midpoints (Ruppert) */
+    {'o', offcentre_triangle, midpoint_segment, 0}, /* Ungor's off-centres, midpoints */
+    {'r', random_triangle, random_segment, 0},      /* uniform points of the regions, seeded */
+    {'g', place_opt_triangle, midpoint_segment, 1}, /* the cavity that mends most */
+    {0, NULL, NULL, 0},
 };
 
 const struct place_strategy *place_find(char letter)

@@ -9,7 +9,8 @@
  * applies, inside the domain, visible from the triangle -- and falls back to
  * a legal point when it is not, so no strategy can break the mesh.
  *
- * Strategies are rows of place_table, chosen once by letter (-M<letter>).
+ * Strategies are rows of place_table, chosen once by letter (-M<letter>;
+ * the letters, names and kinds are those of strategy_list.h).
  * A program's own strategy (struct gdr_strategy, gdr.h) goes through the
  * same checks in refine.c, in world coordinates.
  */
@@ -54,11 +55,9 @@ typedef double (*place_segment_fn)(struct place_state *st,
                                    const struct place_segment *s);
 
 struct place_strategy {
-    char letter;
-    const char *name;
+    char letter;               /* its -M letter; names and kinds: strategy_list.h */
     place_triangle_fn triangle;
     place_segment_fn segment;
-    const char *doc;
     int needs_view;            /* the core fills place_triangle.view */
 };
 

@@ -240,7 +240,10 @@ def test_man_page_lists_the_strategies(gdr, tmp_path):
     listed = section_items("PLACEMENT STRATEGIES", "Cm")
     proc = run_gdr(["-h"], cwd=REPO, binary=gdr)
     line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("  -M"))
-    usage = re.findall(r"\b([a-z])\b(?:\[seed\])?(?=,| \(|$)", line.split(":", 1)[1])
+    # "s: c, o, r[seed], z, g, @FILE.so, default o" (strategy_list.h)
+    letters, default = line.split(":", 1)[1].rsplit("default", 1)
+    usage = re.findall(r"\b([a-z])\b(?:\[seed\])?(?=,)", letters)
+    assert default.strip() in usage, line
     assert sorted(listed) == sorted(usage), (listed, line)
     shutil.copy(EXAMPLES / "gear.poly", tmp_path)
     # a zone for -Mz: a line across the gear

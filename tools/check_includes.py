@@ -15,7 +15,8 @@ from pathlib import Path
 # bottom first: each row may use the rows above it in this list
 LAYERS = [
     # 0: no internal dependencies beyond each other
-    ["alloc", "error", "geom", "predicates", "fmt", "scale", "warn", "mesh", "selection"],
+    ["alloc", "error", "geom", "predicates", "fmt", "scale", "warn", "mesh", "selection",
+     "strategy_list"],
     # 1: the triangulation store's algorithms
     ["insert", "delaunay", "cdt", "check"],
     # 2: what every reader shares: numbers, lines, the reader frame

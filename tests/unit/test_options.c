@@ -10,6 +10,7 @@
 
 #include "check.h"
 #include "gdr.h"
+#include "strategy_list.h"
 
 /* Parse `s` into fresh options; returns the status. */
 static enum gdr_status parse(const char *s, struct gdr_options *o, struct gdr_error *e)
@@ -302,9 +303,16 @@ static void test_gdr_switches(void)
     CHECK(o.delta2 == 1.5 && o.delta1 == 7.0);
     CHECK_EQ_INT(parse("-d0", &o, &e), GDR_OK);
     CHECK(o.deltas_given && o.delta2 == 0.0);
-    /* every strategy letter parses, z and g too: the library refuses those */
-    static const char letters[] = "corzg";
-    for (int i = 0; letters[i]; i++) {
+    /* every strategy letter of the registry parses (@ takes a file: below) */
+    char letters[16];
+    int nletters = 0;
+#define LETTER_(l, synopsis, name, kind) \
+    if (kind != STRATEGY_PLUGIN)         \
+        letters[nletters++] = l;
+    STRATEGY_LIST(LETTER_)
+#undef LETTER_
+    CHECK_EQ_INT(nletters, 5);
+    for (int i = 0; i < nletters; i++) {
         char s[8] = "-M?";
         s[2] = letters[i];
         CHECK_EQ_INT(parse(s, &o, &e), GDR_OK);

@@ -1,12 +1,14 @@
 /*
  * test_strategy.c - placement strategies through the library API: a
  * program's own struct gdr_strategy in options.custom_strategy, the view
- * functions, the core's checks on bad proposals, -M@ parsing, and
- * gdr_strategy_load's refusals.
+ * functions, the core's checks on bad proposals, -M@ parsing,
+ * gdr_strategy_load's refusals, and the one registry of -M letters.
  */
 #include "check.h"
 
 #include "gdr.h"
+#include "place.h"
+#include "strategy_list.h"
 
 #include <math.h>
 #include <string.h>
@@ -185,8 +187,28 @@ static void test_parse_and_load(void)
     gdr_strategy_unload(NULL);
 }
 
+/* strategy_list.h is the one registry: every built-in letter has a row of
+ * place_table, and place_table has no other. */
+static void test_registry_and_table_agree(void)
+{
+    int listed = 0;
+#define ROW_(l, synopsis, name, kind)                                  \
+    CHECK((place_find(l) != NULL) == strategy_is_builtin(l));          \
+    CHECK(strategy_kind(l) == (kind));                                 \
+    listed += strategy_is_builtin(l);
+    STRATEGY_LIST(ROW_)
+#undef ROW_
+    int rows = 0;
+    for (const struct place_strategy *p = place_table; p->letter; p++, rows++)
+        CHECK(strategy_is_builtin(p->letter));
+    CHECK_EQ_INT(rows, listed);
+    CHECK(strategy_kind('x') == -1 && !strategy_is_builtin('z') && !strategy_is_builtin('@'));
+    CHECK(strategy_is_builtin(STRATEGY_DEFAULT));
+}
+
 int main(void)
 {
+    RUN(test_registry_and_table_agree);
     RUN(test_custom_offcentre_is_mo);
     RUN(test_bad_proposals_fall_back);
     RUN(test_optimised);
