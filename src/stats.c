@@ -34,6 +34,7 @@
 
 #include "gdr.h"
 #include "geom.h"
+#include "strategy_list.h"
 
 
 /* Upper edges of the aspect ratio bins; the last bin is unbounded. */
@@ -222,7 +223,7 @@ void gdr_stats_json(const struct gdr_mesh *mesh, const struct gdr_quality *q,
                "\"edges\": %d, \"duplicates\": %ld, \"steiner_points\": %ld, ",
             input_vertices, mesh->npoints, mesh->ntriangles, mesh->nedges, s->duplicates,
             s->steiner_points);
-    fprintf(f, "\"strategy\": \"%c\", \"theory\": %s, ", s->strategy ? s->strategy : 'o',
+    fprintf(f, "\"strategy\": \"%c\", \"theory\": %s, ", s->strategy ? s->strategy : STRATEGY_DEFAULT,
             s->theory ? "true" : "false");
     json_real(f, "delta2", s->delta2, 1);
     json_real(f, "delta1", s->delta1, 1);
