@@ -1,145 +1,42 @@
 /*
  * place_opt.c - -Mg, optimisation-based point placement (the paper's
  * Section 7 and Fig. 8.1, left): with one insertion, destroy as many bad
- * triangles as possible (the paper also asks to destroy few good ones;
- * counting those measured worse here, see the score below).
+ * triangles as possible.
  *
- * For a bad triangle with circumcentre c the candidates are its off-centre
- * o (exactly -Mo's point), c itself, points between them, the
- * circumcentres and off-centres of the bad triangles around it (points
- * that also destroy those), points between those and o, up to eight
- * points on the rim of the selection disk (when the proof applies) or,
- * above 20.7 degrees where the disk is not enforced, points on the
- * shortest edge's bisector: nearly up to the exact off-centre (-Mo keeps
- * a 5% margin there, these 0.5% to 2.5%) and nearer to the edge than o
- * (60% to 90% of the exact off-centre's distance).  Each candidate but o
- * is confined as the core would confine it (into the selection disk when
- * the proof applies, else strictly inside the circumdisk; o needs no
- * confining there, and confining it made -Mg's "o" differ from -Mo's for
- * triangles thinner than about 11 degrees) and scored by the cavity it
- * would create (strategy_cavity: read-only): the bad triangles it
- * destroys minus the bad ones it would create.  Only a strictly higher
- * score displaces o, which comes first, so -Mg inserts -Mo's point unless
- * another one is strictly better; once o is beaten, with the proof an
- * equal score also displaces the best so far if its new triangles are
- * better shaped (a rule below).  The choice is deterministic, and where
- * no candidate beats o (often at low bounds, where few Steiner points are
- * needed, and near 20 degrees, where the selection disks are tiny: 1.6%
- * of the circumradius at 20 degrees, next to nothing from 20.5 to 20.7)
- * the mesh is -Mo's.
+ * For a bad triangle the candidates are its off-centre o (exactly -Mo's
+ * point), its circumcentre, points between them, the circumcentres and
+ * off-centres of the bad triangles around it, points between those and
+ * o, rim points of the selection region (within the proof) or points on
+ * the shortest edge's bisector (above it).  Each is confined as the core
+ * would confine it and scored by the cavity it would create
+ * (strategy_cavity, read-only): bad triangles destroyed minus bad ones
+ * created.  Only a strictly higher score displaces o, which comes first,
+ * so -Mg inserts -Mo's point unless another one is strictly better; the
+ * choice is deterministic.
  *
- * Rules, each measured on whole runs.  "The table" is
- * tools/strategy_table.py's 138 cells (23 inputs, 5 to 30 degrees);
- * "other bounds" the same inputs at 27 more bounds (6 to 29, 7.5, 12.5,
- * ..., 27.5, 20.5 and 20.7: 621 cells, --angles); "random inputs" 14
- * seeded random polygons and point sets made for the measurement (not in
- * the tree; 11 bounds from 5 to 30 each: 154 cells); "area runs"
- * examples/brain, lake, mri/head, gear, random1000 and spiral with an
- * area bound, 5 to 30 degrees (36 runs of 1,700 to 19,000 triangles).
- * Counts are cells where -Mg needs more triangles than -Mo; means are of
- * -Mg / -Mo.  The core's queue changed under these rules (refine.c:
- * shortest shortest-edge first, where it was worst angle first); the
- * numbers in [brackets] were measured with the old queue and not redone.
- * With the new queue and the rules before the last two below (and
- * OPT_REACH 1.5): table 3 cells (mean 0.9757: examples/pslg/rings.poly
- * -q30, examples/circle.node -q10 and -q15), other bounds 14 (0.9763),
- * random inputs 5 (0.9842), area runs 0 (0.9449).  With all of them:
- * table 0 (0.9745), other bounds 10 (0.9761), random inputs 4 (0.9817),
- * area runs 0 (0.9448).  ["Before these rules": table 5 cells (mean
- * 0.986), other bounds 30 (0.986).]
- *
- *   - Without the proof, a candidate other than o must keep new edges a
- *     margin longer than the bad triangle's shortest (squared lengths at
- *     least OPT_EDGE_MARGIN times): o's promise of no shorter edge, with a
- *     margin like -Mo's.  Candidates at the limit won single decisions and
- *     lost whole runs (examples/pslg/collinear.poly -q30: 67 triangles
- *     against -Mo's 51; [60]).
- *   - Without the proof, a candidate other than o may be at most
- *     OPT_REACH times as far from the shortest edge's midpoint as o is:
- *     the off-centre's locality.  Points further in (c, far circumcentres
- *     of neighbours) destroy more bad triangles now but put vertices into
- *     coarse regions that the grading did not need ([without the rule:
- *     table 1 cell, examples/circle.node -q25 500 against -Mo's 396;
- *     other bounds 17]; re-measured for OPT_REACH below).
- *   - Without the proof, points on the bisector nearer to the shortest
- *     edge than o (60% to 90% of the exact off-centre's distance): new
- *     triangles a little better than the bound there destroy more bad
- *     ones and need far fewer insertions at 25 and 30 degrees ([without
- *     them: table 1, other bounds 14 (0.981), random inputs 14 (0.983),
- *     examples/brain.poly -q25 -3.9% against -14.8%].  [A step of 5%
- *     instead of 10% measured the same except on the table's one cell
- *     that swings by several per cent with any change
- *     (examples/circle.node -q25, all of whose first 106 triangles share
- *     one circumcircle: 450 against 396).]
- *   - Without the proof, a neighbour's circumcentre is a candidate only
- *     strictly inside the circumdisk: moved onto its rim it is just an
- *     arbitrary point ([without the rule: table 1, other bounds 14, random
- *     inputs 7 (0.974)]).  With the proof the nearest point of the
- *     selection disk stays a candidate ([skipping it there cost 0.6% on
- *     the area runs]).
- *   - A candidate other than o that encroaches upon a segment is skipped:
- *     the core would split the segment instead, so its score would not
- *     happen (without the rule: table 2, examples/pslg/areas.poly -q15 9
- *     against -Mo's 7 and examples/pslg/tjunction.poly -q25 29 against
- *     26; other bounds 17 (0.9787); random inputs 6).
- *   - With the proof, a candidate other than o must not be worse than o
- *     on either count: it destroys at least as many bad triangles and
- *     creates no more.  A higher score reached by trading one for the
- *     other lost runs (without the rule: table 2 cells,
- *     examples/circle.node -q5 162 against -Mo's 160 and -q10 202 against
- *     201; other bounds 13); it costs 0.1% on the area runs (0.9448
- *     against 0.9437).  [Above 20.7 degrees the same rule lost
- *     (examples/lake.poly -q30).]
- *   - With the proof, rim points are tried only within 60 degrees of o's
- *     direction from c (all eight when o is c): the far side of the disk
- *     moves away from the shortest edge, whose new triangle then gets
- *     worse ([without the rule: table 2, examples/circle.node -q5 164
- *     against -Mo's 160; with it 156].  Elsewhere it changes next to
- *     nothing.)
- *   - With the proof, a candidate other than o may be at most
- *     OPT_NEAR_SLACK times (squared) as far from the nearest vertex it
- *     would join as o is.  In the selection disk o is the point nearest
- *     the shortest edge, so its insertion radius is the one the local
- *     grading asks for; points deep in the disk, far from every vertex,
- *     made the same score and a coarser neighbourhood whose triangles
- *     came back bad (without the rule: table 1, examples/circle.node -q10
- *     204 against -Mo's 201; other bounds 12).
- *   - With the proof, once a candidate has beaten o, a later one with the
- *     same score replaces it if the worst angle of its new triangles is
- *     larger: of the points that do equally well now, the one whose new
- *     triangles are furthest from the bound.  Never against o itself: a
- *     tie with o keeps o (letting ties displace o: table 5 cells, among
- *     them examples/circle.node -q10 and -q15).  Breaking the ties by
- *     nearness to the vertices also gave table 0, but other bounds 13 and
- *     area runs 0.9509; by farness, the cavity's size either way or how
- *     bad the destroyed triangles are: circle.node -q15 lost (298 to
- *     300).  Without the rule: table 1,
- *     examples/circle.node -q15 300 against -Mo's 296, and
- *     examples/brain.poly -q20 742 as -Mo (738 with it); other bounds 13,
- *     random inputs 5, area runs 0.9455.
- *
- * Tried and dropped (tools/strategy_table.py, every time worse or no
- * better): among equal scores, preferring the candidate nearest to the
- * existing vertices ([examples/lake.poly -q30: 338 against 326]), or
- * farthest, or with the best new angles (letting ties displace o), or the
- * largest or smallest cavity; weighting the good triangles destroyed, the
- * new bad ones (0.5 to 1.5 each), the new bad ones on segments, or how
- * bad the destroyed ones are; counting the new bad ones that one later
- * off-centre would fix together as one; asking a margin of 2 or 3, or of
- * a share of the cavity, over o's score; sixteen rim points and a
- * half-radius ring.  With the new queue, again: rim points in directions
- * relative to o (6 to 24 of them, within 30 to 180 degrees; one or two
- * rings), points between o and the neighbours' circumcentres projected
- * into the disk, keeping o whenever it encroaches, skipping candidates
- * that come within 5 to 30 degrees of encroaching, and insertion radii
- * at least o's; at 20 degrees, where the disk is 1.6% of the radius,
- * examples/brain.poly stayed between 736 and 748 triangles (-Mr's seeds:
- * 740 to 754), so a win there is a few insertions.
- *
- * Greedy choices interact: one better-scoring point can cost a few
- * triangles twenty insertions later, so a change of any weight here must be
- * judged on whole runs (tools/strategy_table.py over every example, and at
- * other bounds), not on single decisions.
+ * The rules, one line of why each (the measurements behind them, and
+ * what was tried and dropped, are in tools/BENCHMARKS.md, "-Mg's rules"):
+ *   - without the proof, new edges stay OPT_EDGE_MARGIN longer than the
+ *     shortest: o's promise of no shorter edge;
+ *   - without the proof, at most OPT_REACH times o's distance from the
+ *     shortest edge: the off-centre's locality (far points coarsen regions
+ *     the grading did not need);
+ *   - without the proof, bisector points nearer the edge than o: they
+ *     destroy more bad triangles at 25-30 degrees;
+ *   - without the proof, a neighbour's circumcentre only strictly inside
+ *     the circumdisk (moved onto the rim it is an arbitrary point);
+ *   - a candidate that encroaches upon a segment is skipped: the core
+ *     would split the segment instead;
+ *   - with the proof, never worse than o on either count (trading one for
+ *     the other lost runs);
+ *   - with the proof, rim points only within 60 degrees of o's direction
+ *     (the far side moves away from the shortest edge);
+ *   - with the proof, at most OPT_NEAR_SLACK times (squared) o's distance
+ *     to the nearest vertex: o's insertion radius is the grading's;
+ *   - with the proof, equal scores after o is beaten: the larger worst new
+ *     angle wins (never against o itself).
+ * Greedy choices interact: judge any change on whole runs
+ * (tools/strategy_table.py, tools/size_table.py), not single decisions.
  */
 #include "place.h"
 #include "selection.h"
