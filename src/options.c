@@ -214,15 +214,10 @@ static enum gdr_status opt_number(const char **p, char letter, double *value,
 /* The letters -M takes, for messages: "c, o, r, z or g" (not @, which
  * takes a file and has messages of its own), into text (no static state:
  * the parser runs in many threads at once). */
-static const char *strategy_letters(char text[64])
+static const char *strategy_letter_list(char text[64])
 {
     char letters[16];
-    int n = 0;
-#define LETTER_(l, synopsis, name, kind) \
-    if (kind != STRATEGY_PLUGIN)         \
-        letters[n++] = l;
-    STRATEGY_LIST(LETTER_)
-#undef LETTER_
+    int n = strategy_letters(letters);
     size_t len = 0;
     text[0] = '\0';
     for (int i = 0; i < n && len < 64; i++)
@@ -250,10 +245,10 @@ static enum gdr_status opt_strategy(struct gdr_options *opts, const char **p,
     char text[64];
     if (s == '\0')
         return io_fail(err, GDR_ERR_USAGE, "switch -M needs a strategy letter: %s",
-                       strategy_letters(text));
+                       strategy_letter_list(text));
     if (strategy_kind(s) < 0)
         return io_fail(err, GDR_ERR_USAGE, "switch -M: unknown strategy '%c' (use %s)", s,
-                       strategy_letters(text));
+                       strategy_letter_list(text));
     (*p)++;
     opts->strategy = s;
     if (**p >= '0' && **p <= '9') {

@@ -56,4 +56,17 @@ static inline int strategy_is_builtin(char letter)
     return k == STRATEGY_BUILTIN || k == STRATEGY_SEEDED;
 }
 
+/* The letters -M takes as a letter (every row but the plug-in's, which
+ * takes a file), in the table's order, into out; their number. */
+static inline int strategy_letters(char out[16])
+{
+    int n = 0;
+#define STRATEGY_LIST_LETTER_(l, synopsis, name, kind) \
+    if (kind != STRATEGY_PLUGIN && n < 16)              \
+        out[n++] = l;
+    STRATEGY_LIST(STRATEGY_LIST_LETTER_)
+#undef STRATEGY_LIST_LETTER_
+    return n;
+}
+
 #endif

@@ -305,12 +305,7 @@ static void test_gdr_switches(void)
     CHECK(o.deltas_given && o.delta2 == 0.0);
     /* every strategy letter of the registry parses (@ takes a file: below) */
     char letters[16];
-    int nletters = 0;
-#define LETTER_(l, synopsis, name, kind) \
-    if (kind != STRATEGY_PLUGIN)         \
-        letters[nletters++] = l;
-    STRATEGY_LIST(LETTER_)
-#undef LETTER_
+    int nletters = strategy_letters(letters);
     CHECK_EQ_INT(nletters, 5);
     for (int i = 0; i < nletters; i++) {
         char s[8] = "-M?";
