@@ -17,6 +17,20 @@ static inline double geom_dist2(const double *a, const double *b)
     return dx * dx + dy * dy;
 }
 
+/* Does x see the segment a-b at an obtuse angle whose squared cosine
+ * exceeds cos2?  cos2 = 0: x lies inside a-b's diametral circle; else
+ * inside a diametral lens, the points that see a-b at more than
+ * acos(-sqrt(cos2)). */
+static inline int geom_sees_obtuse(const double *a, const double *b, const double *x,
+                                   double cos2)
+{
+    double ax = a[0] - x[0], ay = a[1] - x[1], bx = b[0] - x[0], by = b[1] - x[1];
+    double dot = ax * bx + ay * by;
+    if (dot >= 0)
+        return 0;
+    return cos2 == 0 || dot * dot > cos2 * (ax * ax + ay * ay) * (bx * bx + by * by);
+}
+
 /* Circumcentre of a, b, c, computed relative to a for accuracy. */
 static inline void geom_circumcentre(const double *a, const double *b, const double *c,
                                      double out[2])

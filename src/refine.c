@@ -91,10 +91,11 @@ struct refine {
     struct refine_queue queue; /* bad triangles (refine_queue.h) */
     struct enc *enc;
     int nenc, enc_cap;
-    int lazy;               /* a vertex apart from a subsegment files it in
-                               occupied instead of splitting it, unless it
-                               is in the subsegment's lens ... */
-    double lens_cos2;       /* ... cos^2 of its angle, 180 - 2 theta */
+    double enc_cos2;        /* x encroaches upon a subsegment it sees at an
+                               obtuse angle whose cos^2 exceeds this: 0 for
+                               the diametral circle, else a lens */
+    int occupy;             /* a vertex apart from a subsegment files it in
+                               occupied instead of splitting it */
     struct encroach_set occupied;
     /* per internal vertex */
     unsigned char *vtype;
@@ -392,14 +393,7 @@ static int push_bad(struct refine *R, int t)
 static int encroaches(const struct refine *R, const double *a, const double *b,
                       const double *x)
 {
-    double ax = a[0] - x[0], ay = a[1] - x[1], bx = b[0] - x[0], by = b[1] - x[1];
-    double dot = ax * bx + ay * by;
-    if (dot >= 0)
-        return 0;
-    if (!R->P->lens)
-        return 1;
-    /* angle at x above 120 degrees: cos < -1/2 */
-    return dot * dot > 0.25 * (ax * ax + ay * ay) * (bx * bx + by * by);
+    return geom_sees_obtuse(a, b, x, R->enc_cos2);
 }
 
 static int push_enc(struct refine *R, int a, int b, int forced)
@@ -408,15 +402,6 @@ static int push_enc(struct refine *R, int a, int b, int forced)
         return -1;
     R->enc[R->nenc++] = (struct enc){a, b, forced};
     return 0;
-}
-
-/* Does x see a-b at more than the angle whose squared cosine is cos2 (and
- * more than 90 degrees)? */
-static int in_lens(const double *a, const double *b, const double *x, double cos2)
-{
-    double ax = a[0] - x[0], ay = a[1] - x[1], bx = b[0] - x[0], by = b[1] - x[1];
-    double dot = ax * bx + ay * by;
-    return dot < 0 && dot * dot > cos2 * (ax * ax + ay * ay) * (bx * bx + by * by);
 }
 
 /* Queue the subsegment at slot sl if a domain apex next to it encroaches. */
@@ -438,8 +423,7 @@ static int check_subsegment(struct refine *R, int sl)
         if (encroaches(R, pa, pb, mesh_point(m, w)) && !arms_against_arm(&R->arms, a, b, w)) {
             /* a vertex on a feature apart from a-b leaves it whole until a
              * candidate encroaches too (encroach.h) */
-            if (R->P->lazy && !arms_meets(&R->arms, a, b, w) &&
-                !in_lens(pa, pb, mesh_point(m, w), R->lens_cos2))
+            if (R->occupy && !arms_meets(&R->arms, a, b, w))
                 return encroach_add(&R->occupied, a, b, pa, pb, &R->stats->occupied_circles);
             return push_enc(R, a, b, 0);
         }
@@ -1142,6 +1126,33 @@ static void refine_free(struct refine *R)
     strategy_view_free(&R->view);
 }
 
+/*
+ * Which vertices encroach upon a subsegment.  Within the proof (and with
+ * no angle bound) every point of the diametral circle does, as the paper
+ * says, except that a vertex on a feature apart from the subsegment only
+ * occupies it (encroach.h); --lens shrinks the circle to the 120-degree
+ * lens.  Above the proof the rule is Triangle's lens, the points that see
+ * the subsegment at more than 180 - 2 theta, for every vertex and every
+ * candidate alike: a point outside it leaves a corner triangle with
+ * angles of at least theta at the subsegment's ends.  With the circle kept
+ * for free vertices and candidates there, refinement split every segment
+ * near an obtuse corner that Triangle leaves whole (differential seeds
+ * 510000-510039 at q30/q33: 7.5% of runs above 1.3x Triangle's count with
+ * circles, 3.6% with lenses; tools/BENCHMARKS.md, "Lenses above the
+ * proof").  -D keeps every circle empty.
+ */
+static void encroachment_rule(struct refine *R)
+{
+    const struct refine_params *P = R->P;
+    R->enc_cos2 = P->lens ? 0.25 : 0; /* cos 120 = -1/2 */
+    R->occupy = P->lazy;
+    if (P->lazy && !P->theory && P->sin2_theta > 0) {
+        double c = cos(GEOM_PI - 2 * P->theta), c2 = c * c;
+        R->enc_cos2 = P->lens && 0.25 < c2 ? 0.25 : c2;
+        R->occupy = 0;
+    }
+}
+
 enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
                             struct gdr_stats *stats, struct gdr_error *err)
 {
@@ -1157,17 +1168,7 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
     R.strategy = P->strategy;
     R.place.rng = P->rng_seed;
     R.cap = P->max_steiner != REFINE_UNLIMITED ? P->max_steiner : INT32_MAX / 8;
-    R.lens_cos2 = 1; /* within the proof, or no angle bound: no lens */
-    /* Above the proof, a vertex apart from a subsegment that sees it at more
-     * than 180 - 2 theta splits it (Triangle's lens); within it, none does.
-     * Measured against all splitting at once and none (examples, Triangle's
-     * samples; geometric means of the counts over Triangle's): q25 1.035
-     * (1.093 at once, 1.037 none), q30 1.021 (1.029, 1.035), q33 1.014
-     * (1.001, 1.018); q20 1.001 (none: 1.000). */
-    if (!P->theory && P->sin2_theta > 0) {
-        double c = cos(3.14159265358979323846 - 2 * P->theta);
-        R.lens_cos2 = c * c;
-    }
+    encroachment_rule(&R);
     encroach_init(&R.occupied);
     enum gdr_status st = GDR_OK;
     if (queue_init(&R.queue) || setup_vertices(&R) || setup_attributes(&R) ||
@@ -1209,7 +1210,7 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
     R.proven = dmax;
     R.tiny2 = (lfs2 < amin ? lfs2 : amin) * margin2;
 
-    strategy_view_init(&R.view, m, r->exponent, view_bad, &R, R.tiny2, P->lens);
+    strategy_view_init(&R.view, m, r->exponent, view_bad, &R, R.tiny2, R.enc_cos2);
     /* Area bounds say up front how big the mesh will be: a triangle of area
      * A under bound B becomes about 2 A / B triangles.  Refuse a request
      * beyond the limit before spending the memory on it. */

@@ -23,6 +23,7 @@
 #include "alloc.h"
 #include "predicates.h"
 #include "error.h"
+#include "geom.h"
 
 #include <dlfcn.h>
 #include <math.h>
@@ -30,7 +31,7 @@
 #include <sys/stat.h>
 
 void strategy_view_init(struct gdr_view *v, struct mesh *m, int exponent,
-                        strategy_bad_fn bad, const void *ctx, double tiny2, int lens)
+                        strategy_bad_fn bad, const void *ctx, double tiny2, double enc_cos2)
 {
     memset(v, 0, sizeof *v);
     v->m = m;
@@ -39,7 +40,7 @@ void strategy_view_init(struct gdr_view *v, struct mesh *m, int exponent,
     v->bad = bad;
     v->ctx = ctx;
     v->tiny2 = tiny2;
-    v->lens = lens;
+    v->enc_cos2 = enc_cos2;
     v->t = MESH_NONE;
 }
 
@@ -207,9 +208,7 @@ int strategy_cavity(struct gdr_view *v, const double *p, struct strategy_eval *e
         if (d2 < e->nearest2)
             e->nearest2 = d2;
         if (m->tseg[b[2]] != MESH_NONE) {
-            double ax = pa[0] - p[0], ay = pa[1] - p[1], bx = pb[0] - p[0], by = pb[1] - p[1];
-            double dot = ax * bx + ay * by;
-            if (dot < 0 && (!v->lens || dot * dot > 0.25 * (ax * ax + ay * ay) * (bx * bx + by * by)))
+            if (geom_sees_obtuse(pa, pb, p, v->enc_cos2))
                 e->encroached++;
         }
         double s2 = min_sin2(pa, pb, p);

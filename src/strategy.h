@@ -32,7 +32,7 @@ struct gdr_view {
     strategy_bad_fn bad;
     const void *ctx;
     double tiny2;               /* closer than this to a vertex: refused */
-    int lens;                   /* encroachment by lenses */
+    double enc_cos2;            /* encroachment: geom_sees_obtuse's cos2 */
     const struct selection *sel; /* the bad triangle's selection region while
                                    a strategy is asked about it, else NULL */
 };
@@ -54,7 +54,7 @@ static inline int strategy_in_domain(const struct mesh *m, int t)
 }
 
 void strategy_view_init(struct gdr_view *v, struct mesh *m, int exponent,
-                        strategy_bad_fn bad, const void *ctx, double tiny2, int lens);
+                        strategy_bad_fn bad, const void *ctx, double tiny2, double enc_cos2);
 void strategy_view_free(struct gdr_view *v);
 /* Aim the view at triangle t (sets the neighbourhood); -1 out of memory. */
 int strategy_view_at(struct gdr_view *v, int t);
