@@ -353,7 +353,8 @@ struct gdr_stats {
     long type_a;                /* in the selection circle of a bad triangle */
     long type_b;                /* in the selection interval of a segment */
     long type_c;                /* midpoints of segments at input angles in [60, 90) */
-    long type_shell;            /* concentric-shell splits at input angles < 60 */
+    long type_shell;            /* concentric-shell splits: input angles < 60,
+                                   and < 90 above 20.7 degrees */
     long crossings;             /* vertices where input segments cross */
     long segment_splits;        /* -s: midpoints that forced segments in */
     long rejected;              /* candidates that would encroach upon a segment */

@@ -273,7 +273,7 @@ static void print_statistics(const struct gdr_input *in, const struct gdr_mesh *
             fprintf(stderr, "    of which outside the paper's circle: %ld\n", s->extended_points);
         fprintf(stderr, "  Type-B points (selection intervals): %ld\n", s->type_b);
         fprintf(stderr, "  Type-C points (midpoints, input angles 60-90): %ld\n", s->type_c);
-        fprintf(stderr, "  Concentric-shell splits (input angles < 60): %ld\n", s->type_shell);
+        fprintf(stderr, "  Concentric-shell splits (input angles < 60; < 90 above the proof): %ld\n", s->type_shell);
         fprintf(stderr, "  Rejected candidates (would encroach): %ld\n", s->rejected);
         if (s->occupied_circles)
             fprintf(stderr, "  Subsegments left whole with a vertex apart from them in their "

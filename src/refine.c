@@ -96,6 +96,8 @@ struct refine {
                                the diametral circle, else a lens */
     int occupy;             /* a vertex apart from a subsegment files it in
                                occupied instead of splitting it */
+    int shell_class;        /* corners of this class or smaller go on
+                               concentric shells (refine_arms.h) */
     struct encroach_set occupied;
     /* per internal vertex */
     unsigned char *vtype;
@@ -586,20 +588,24 @@ static int split_subsegment(struct refine *R, int a, int b)
     const double pb[2] = {mesh_point(m, b)[0], mesh_point(m, b)[1]};
     double tau = 0.5;
     int type;
-    if (ca == CLASS_SMALL || cb == CLASS_SMALL) {
+    /* the smaller class decides: an end at a small angle, else one at a
+     * right-ish angle when those take shells too */
+    int shell = ca == CLASS_SMALL || cb == CLASS_SMALL ? CLASS_SMALL : R->shell_class;
+    int sha = ca == shell, shb = cb == shell;
+    if (sha || shb) {
         /* concentric shells round the apex: a power of two near |s|/2 */
-        int from_a = ca == CLASS_SMALL;
+        int from_a = sha;
         double len = sqrt(geom_dist2(pa, pb));
         int e;
         double f = frexp(0.5 * len, &e); /* 0.5 len = f 2^e, f in [0.5, 1) */
         double d = ldexp(1.0, f < 0.70710678118654752 ? e - 1 : e);
         tau = from_a ? d / len : 1 - d / len;
-        if (ca == CLASS_SMALL && cb == CLASS_SMALL)
+        if (sha && shb)
             tau = 0.5;
         type = VT_SHELL;
     } else if (!R->P->theory && R->P->sin2_theta > 0 && R->r->opts->poly &&
                (tau = matched_split(R, a, b)) > 0) {
-        type = ca == CLASS_RIGHT || cb == CLASS_RIGHT ? VT_C : VT_B;
+        type = VT_B; /* ends of class CLASS_RIGHT took shells above */
     } else if (ca == CLASS_RIGHT || cb == CLASS_RIGHT) {
         tau = 0.5;
         type = VT_C;
@@ -1153,6 +1159,25 @@ static void encroachment_rule(struct refine *R)
     }
 }
 
+/*
+ * Which corners split their subsegments on concentric shells (a power of
+ * two from the corner) rather than at midpoints.  Within the proof, those
+ * of input angles below 60 degrees (the paper's Type-C midpoints serve 60
+ * to 90).  Above it, with -p, those below 90 degrees too: a piece of
+ * length 2^k from each corner matches the arms of the corner triangle, as
+ * Triangle does; midpoints leave them in the ratio of the input's arms
+ * (differential seeds 510000-510039 at q30/q33: 3.6% of runs above 1.3x
+ * Triangle's count with midpoints, 3.0% with shells; the corpus's
+ * geometric means at q25-q33 fall by 0.2-0.9%).
+ */
+static void shell_rule(struct refine *R)
+{
+    const struct refine_params *P = R->P;
+    R->shell_class = CLASS_SMALL;
+    if (!P->theory && P->sin2_theta > 0 && R->r->opts->poly)
+        R->shell_class = CLASS_RIGHT;
+}
+
 enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
                             struct gdr_stats *stats, struct gdr_error *err)
 {
@@ -1169,6 +1194,7 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
     R.place.rng = P->rng_seed;
     R.cap = P->max_steiner != REFINE_UNLIMITED ? P->max_steiner : INT32_MAX / 8;
     encroachment_rule(&R);
+    shell_rule(&R);
     encroach_init(&R.occupied);
     enum gdr_status st = GDR_OK;
     if (queue_init(&R.queue) || setup_vertices(&R) || setup_attributes(&R) ||
