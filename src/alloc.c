@@ -75,7 +75,7 @@ void *gdr_malloc_array(size_t count, size_t size)
     return gdr_malloc(count * size);
 }
 
-int gdr_grow(void **p, int *cap, int need, size_t elem)
+int gdr_grow_slow(void **p, int *cap, int need, size_t elem)
 {
     if (need <= *cap)
         return 0;

@@ -20,8 +20,13 @@ void *gdr_malloc_array(size_t count, size_t size);
 
 /* Make room for `need` elements of `elem` bytes in *p, whose capacity is
  * *cap: doubling from 64, overflow-checked.  0, or -1 when out of memory
- * (or past what an int counts); *p is then unchanged. */
-int gdr_grow(void **p, int *cap, int need, size_t elem);
+ * (or past what an int counts); *p is then unchanged.  Inline for the
+ * common case, room already there, since cavity searches ask per step. */
+int gdr_grow_slow(void **p, int *cap, int need, size_t elem);
+static inline int gdr_grow(void **p, int *cap, int need, size_t elem)
+{
+    return need <= *cap ? 0 : gdr_grow_slow(p, cap, need, elem);
+}
 
 #ifdef GDR_ALLOC_FAILURES
 /* Test build only: nonzero when this output write is the n-th one of

@@ -60,21 +60,6 @@ void cdt_free(struct cdt *c)
     memset(c, 0, sizeof *c);
 }
 
-static int ensure(void **p, int *cap, int need, size_t elem)
-{
-    if (need <= *cap)
-        return 0;
-    int ncap = *cap ? *cap * 2 : 32;
-    while (ncap < need)
-        ncap *= 2;
-    void *q = gdr_realloc(*p, (size_t)ncap * elem);
-    if (!q)
-        return -1;
-    *p = q;
-    *cap = ncap;
-    return 0;
-}
-
 static void event(struct cdt *c, enum cdt_event what, int seg, int other, int v)
 {
     if (c->report)
@@ -239,7 +224,7 @@ static int chain_push(struct cdt *c, int side, int *n, int z)
 {
     int *ch = c->chain[side];
     if (*n >= 2 && ch[*n - 2] == z) {
-        if (ensure((void **)&c->loose, &c->loose_cap, c->nloose + 1, sizeof(int)))
+        if (gdr_grow((void **)&c->loose, &c->loose_cap, c->nloose + 1, sizeof(int)))
             return -1;
         c->loose[c->nloose++] = ch[*n - 1];
         (*n)--;
@@ -386,7 +371,7 @@ static int split_crossing(struct cdt *c, int a, int b, int sl, int seg, const do
         y = copysign(PRED_MIN_MAGNITUDE, y);
     int other = mesh_segment(m, sl);
     int v = mesh_add_vertex(m, x, y, -1);
-    if (v < 0 || ensure((void **)&c->steiner, &c->steiner_cap, c->nsteiner + 1,
+    if (v < 0 || gdr_grow((void **)&c->steiner, &c->steiner_cap, c->nsteiner + 1,
                         sizeof *c->steiner))
         return CDT_NOMEM;
     /* Lawson insertion: the rounded intersection lies on the edge or just
@@ -516,9 +501,9 @@ static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[
         int split_slot = MESH_NONE;
         int tcur = slot_tri(cross);
         const int *tv0 = m->tv + 3 * tcur;
-        if (ensure((void **)&c->chain[0], &c->chain_cap[0], 2, sizeof(int)) ||
-            ensure((void **)&c->chain[1], &c->chain_cap[1], 2, sizeof(int)) ||
-            ensure((void **)&c->cavity, &c->cavity_cap, 1, sizeof(int)))
+        if (gdr_grow((void **)&c->chain[0], &c->chain_cap[0], 2, sizeof(int)) ||
+            gdr_grow((void **)&c->chain[1], &c->chain_cap[1], 2, sizeof(int)) ||
+            gdr_grow((void **)&c->cavity, &c->cavity_cap, 1, sizeof(int)))
             return CDT_NOMEM;
         c->chain[0][nl++] = a;        /* left chain  */
         c->chain[1][nr++] = a;        /* right chain */
@@ -530,9 +515,9 @@ static int insert_piece(struct cdt *c, int a, int b, int seg, const double line[
                 split_slot = cross;
                 break;
             }
-            if (ensure((void **)&c->cavity, &c->cavity_cap, ncav + 1, sizeof(int)) ||
-                ensure((void **)&c->chain[0], &c->chain_cap[0], nl + 2, sizeof(int)) ||
-                ensure((void **)&c->chain[1], &c->chain_cap[1], nr + 2, sizeof(int)))
+            if (gdr_grow((void **)&c->cavity, &c->cavity_cap, ncav + 1, sizeof(int)) ||
+                gdr_grow((void **)&c->chain[0], &c->chain_cap[0], nl + 2, sizeof(int)) ||
+                gdr_grow((void **)&c->chain[1], &c->chain_cap[1], nr + 2, sizeof(int)))
                 return CDT_NOMEM;
             int s2 = m->tn[cross], t2 = slot_tri(s2), k = slot_corner(s2);
             c->cavity[ncav++] = t2;
@@ -671,7 +656,7 @@ int cdt_split_segment(struct cdt *c, int a, int b, int seg)
     const double *p0 = mesh_point(m, a), *p1 = mesh_point(m, b);
     const double line[4] = {p0[0], p0[1], p1[0], p1[1]};
     int n = 0;
-    if (ensure((void **)&c->pieces, &c->pieces_cap, 2, sizeof(int)))
+    if (gdr_grow((void **)&c->pieces, &c->pieces_cap, 2, sizeof(int)))
         return CDT_NOMEM;
     c->pieces[n++] = a, c->pieces[n++] = b;
     while (n > 0) {
@@ -687,7 +672,7 @@ int cdt_split_segment(struct cdt *c, int a, int b, int seg)
         if (piece_is_clear(c, a, b) && !(x == pa[0] && y == pa[1]) &&
             !(x == pb[0] && y == pb[1])) {
             if ((v = mesh_add_vertex(m, x, y, -1)) < 0 ||
-                ensure((void **)&c->steiner, &c->steiner_cap, c->nsteiner + 1,
+                gdr_grow((void **)&c->steiner, &c->steiner_cap, c->nsteiner + 1,
                        sizeof *c->steiner))
                 return CDT_NOMEM;
             r = insert_vertex(m, v, MESH_NONE, c->s, &twin);
@@ -705,7 +690,7 @@ int cdt_split_segment(struct cdt *c, int a, int b, int seg)
         }
         c->steiner[c->nsteiner++] = (struct cdt_steiner){v, a, b, 0.5, 1};
         c->nsplits++;
-        if (ensure((void **)&c->pieces, &c->pieces_cap, n + 4, sizeof(int)))
+        if (gdr_grow((void **)&c->pieces, &c->pieces_cap, n + 4, sizeof(int)))
             return CDT_NOMEM;
         /* a-v first, so that the order of the splits is that of the segment */
         c->pieces[n++] = v, c->pieces[n++] = b;
@@ -720,7 +705,7 @@ static int flood_from(struct cdt *c, int t0, int region)
 {
     struct mesh *m = c->m;
     int top = 0, changed = 0;
-    if (ensure((void **)&c->cavity, &c->cavity_cap, 1, sizeof(int)))
+    if (gdr_grow((void **)&c->cavity, &c->cavity_cap, 1, sizeof(int)))
         return CDT_NOMEM;
     c->cavity[top++] = t0;
     m->treg[t0] = region;
@@ -735,7 +720,7 @@ static int flood_from(struct cdt *c, int t0, int region)
             if (mesh_is_ghost(m, nt) || m->treg[nt] == region ||
                 (m->treg[nt] == MESH_OUTSIDE && region != MESH_OUTSIDE))
                 continue;
-            if (ensure((void **)&c->cavity, &c->cavity_cap, top + 1, sizeof(int)))
+            if (gdr_grow((void **)&c->cavity, &c->cavity_cap, top + 1, sizeof(int)))
                 return CDT_NOMEM;
             m->treg[nt] = region;
             changed++;

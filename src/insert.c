@@ -39,19 +39,9 @@ void insert_scratch_free(struct insert_scratch *s)
     memset(s, 0, sizeof *s);
 }
 
-static int ensure(int **p, int *cap, int need)
+static inline int ensure(int **p, int *cap, int need)
 {
-    if (need <= *cap)
-        return 0;
-    int ncap = *cap ? *cap * 2 : 64;
-    while (ncap < need)
-        ncap *= 2;
-    int *q = gdr_realloc(*p, (size_t)ncap * sizeof(int));
-    if (!q)
-        return -1;
-    *p = q;
-    *cap = ncap;
-    return 0;
+    return gdr_grow((void **)p, cap, need, sizeof **p);
 }
 
 static inline uint32_t next_random(struct insert_scratch *s)

@@ -38,6 +38,7 @@
  * Greedy choices interact: judge any change on whole runs
  * (tools/strategy_table.py, tools/size_table.py), not single decisions.
  */
+#include "geom.h"
 #include "place.h"
 #include "selection.h"
 #include "strategy.h"
@@ -88,12 +89,6 @@ struct opt_best {
     double worst;               /* the best's worst new angle (sin^2) */
 };
 
-static double opt_dist2(const double *a, const double *b)
-{
-    double dx = a[0] - b[0], dy = a[1] - b[1];
-    return dx * dx + dy * dy;
-}
-
 /* Move p where the core would accept it: into the selection region in
  * theory, inside the circumdisk (shrunk a little) otherwise. */
 static void opt_confine(const struct place_triangle *t, double p[2])
@@ -119,7 +114,7 @@ static void opt_try(struct gdr_view *v, const struct place_triangle *t, const do
     if (t->in_theory || best->rest)
         opt_confine(t, p);
     /* without the proof, stay near the shortest edge (the top comment) */
-    if (!t->in_theory && best->rest && opt_dist2(p, best->mid) > best->reach2)
+    if (!t->in_theory && best->rest && geom_dist2(p, best->mid) > best->reach2)
         return;
     struct strategy_eval e;
     if (strategy_cavity(v, p, &e))
@@ -178,9 +173,9 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
     if (!v)
         return;
     const double *sp = t->corner[(t->shortest + 1) % 3], *sq = t->corner[(t->shortest + 2) % 3];
-    struct opt_best best = {opt_dist2(sp, sq), {0.5 * (sp[0] + sq[0]), 0.5 * (sp[1] + sq[1])},
+    struct opt_best best = {geom_dist2(sp, sq), {0.5 * (sp[0] + sq[0]), 0.5 * (sp[1] + sq[1])},
                             0, 0, {0, 0}, 0, 0, 0, 0, 0, 0, 0, 0};
-    best.reach2 = OPT_REACH * OPT_REACH * opt_dist2(o, best.mid);
+    best.reach2 = OPT_REACH * OPT_REACH * geom_dist2(o, best.mid);
     double q[2];
     opt_try(v, t, o, &best);
     best.rest = 1;
@@ -206,21 +201,21 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
             continue;
         /* cc, or (with the proof) the nearest point to it that this
          * triangle may use; without the proof only cc itself */
-        if (t->in_theory || opt_dist2(cc, t->centre) < lim2)
+        if (t->in_theory || geom_dist2(cc, t->centre) < lim2)
             opt_try(v, t, cc, &best);
         /* the neighbour's own off-centre: if it is in our circumdisk, one
          * off-centre-quality point serves both */
         struct place_triangle nt = *t;
         nt.corner[0] = a, nt.corner[1] = b, nt.corner[2] = c;
-        double l0 = opt_dist2(b, c), l1 = opt_dist2(c, a), l2 = opt_dist2(a, b);
+        double l0 = geom_dist2(b, c), l1 = geom_dist2(c, a), l2 = geom_dist2(a, b);
         nt.shortest = l0 <= l1 ? (l0 <= l2 ? 0 : 2) : (l1 <= l2 ? 1 : 2);
         nt.centre[0] = cc[0], nt.centre[1] = cc[1];
         double no[2];
         place_offcentre(&nt, no);
-        if (opt_dist2(no, t->centre) < lim2)
+        if (geom_dist2(no, t->centre) < lim2)
             opt_try(v, t, no, &best);
         /* halfway between our off-centre and a usable cc */
-        if (opt_dist2(cc, t->centre) <= lim2) {
+        if (geom_dist2(cc, t->centre) <= lim2) {
             opt_mix(o, cc, 0.5, q);
             opt_try(v, t, q, &best);
         }
@@ -234,7 +229,7 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
          * -q30: "smallest angle 30 degrees < 30"). */
         double mx = 0.5 * (sp[0] + sq[0]), my = 0.5 * (sp[1] + sq[1]);
         double dx = t->centre[0] - mx, dy = t->centre[1] - my, dc = sqrt(dx * dx + dy * dy);
-        double half = 0.5 * sqrt(opt_dist2(sp, sq));
+        double half = 0.5 * sqrt(geom_dist2(sp, sq));
         /* beyond o, then nearer to the edge than o (the top comment) */
         static const double f[] = {0.995, 0.99, 0.975, 0.9, 0.8, 0.7, 0.6};
         for (int k = 0; k < 7; k++) {

@@ -1165,7 +1165,7 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
      * (1.093 at once, 1.037 none), q30 1.021 (1.029, 1.035), q33 1.014
      * (1.001, 1.018); q20 1.001 (none: 1.000). */
     if (!P->theory && P->sin2_theta > 0) {
-        double c = cos(3.14159265358979323846 - 2 * P->theta);
+        double c = cos(GEOM_PI - 2 * P->theta);
         R.lens_cos2 = c * c;
     }
     encroach_init(&R.occupied);

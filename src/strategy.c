@@ -23,6 +23,7 @@
 #include "alloc.h"
 #include "predicates.h"
 #include "error.h"
+#include "geom.h"
 
 #include <dlfcn.h>
 #include <math.h>
@@ -56,14 +57,8 @@ static int near_add(struct gdr_view *v, int t)
     for (int k = 0; k < v->nnear; k++)
         if (v->near[k] == t)
             return 0;
-    if (v->nnear == v->near_cap) {
-        int cap = v->near_cap ? 2 * v->near_cap : 32;
-        int *q = gdr_realloc(v->near, (size_t)cap * sizeof(int));
-        if (!q)
-            return -1;
-        v->near = q;
-        v->near_cap = cap;
-    }
+    if (gdr_grow((void **)&v->near, &v->near_cap, v->nnear + 1, sizeof *v->near))
+        return -1;
     v->near[v->nnear++] = t;
     return 0;
 }
@@ -74,7 +69,7 @@ static int near_around(struct gdr_view *v, int t, int corner)
 {
     const struct mesh *m = v->m;
     for (int u = t, c = corner, guard = 0; guard <= m->ntris; guard++) {
-        if (strategy_in_domain(m, u) && near_add(v, u))
+        if (mesh_in_domain(m, u) && near_add(v, u))
             return -1;
         int sl = m->tn[3 * u + mesh_next(c)];
         u = slot_tri(sl);
@@ -101,7 +96,7 @@ int strategy_view_at_segment(struct gdr_view *v, int sl)
 {
     const struct mesh *m = v->m;
     int t = slot_tri(sl), i = slot_corner(sl);
-    if (!strategy_in_domain(m, t)) {
+    if (!mesh_in_domain(m, t)) {
         int o = m->tn[sl];
         t = slot_tri(o), i = slot_corner(o);
     }
@@ -145,7 +140,7 @@ int strategy_walk(const struct mesh *m, int t, const double *p, int *blocked)
         int nxt = m->tn[sl];
         t = slot_tri(nxt);
         came = slot_corner(nxt);
-        if (!strategy_in_domain(m, t)) { /* cannot happen: the domain is closed */
+        if (!mesh_in_domain(m, t)) { /* cannot happen: the domain is closed */
             *blocked = MESH_NONE;
             return MESH_NONE;
         }
@@ -154,16 +149,10 @@ int strategy_walk(const struct mesh *m, int t, const double *p, int *blocked)
     return MESH_NONE;
 }
 
-static double dist2(const double *a, const double *b)
-{
-    double dx = a[0] - b[0], dy = a[1] - b[1];
-    return dx * dx + dy * dy;
-}
-
 /* sin^2 of the smallest angle of a b c */
 static double min_sin2(const double *a, const double *b, const double *c)
 {
-    double l0 = dist2(b, c), l1 = dist2(c, a), l2 = dist2(a, b);
+    double l0 = geom_dist2(b, c), l1 = geom_dist2(c, a), l2 = geom_dist2(a, b);
     double lmin = l0 < l1 ? (l0 < l2 ? l0 : l2) : (l1 < l2 ? l1 : l2);
     double area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     return area2 * area2 * lmin / (l0 * l1 * l2);
@@ -201,7 +190,7 @@ int strategy_cavity(struct gdr_view *v, const double *p, struct strategy_eval *e
         if (b[0] == MESH_INFINITE || b[1] == MESH_INFINITE)
             return -1; /* beyond the hull: not in the domain */
         const double *pa = mesh_point(m, b[0]), *pb = mesh_point(m, b[1]);
-        double d2 = dist2(p, pa);
+        double d2 = geom_dist2(p, pa);
         if (d2 < v->tiny2)
             return -1;
         if (d2 < e->nearest2)

@@ -48,11 +48,6 @@ struct strategy_eval {
                                    would join (its insertion radius) */
 };
 
-static inline int strategy_in_domain(const struct mesh *m, int t)
-{
-    return !mesh_is_dead(m, t) && !mesh_is_ghost(m, t) && m->treg[t] != MESH_OUTSIDE;
-}
-
 void strategy_view_init(struct gdr_view *v, struct mesh *m, int exponent,
                         strategy_bad_fn bad, const void *ctx, double tiny2, int lens);
 void strategy_view_free(struct gdr_view *v);
