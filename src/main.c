@@ -549,227 +549,305 @@ static int long_option_apply(const char *a, struct gdr_options *opts, struct wan
     return 0;
 }
 
-int main(int argc, char **argv)
-{
-    struct gdr_options opts;
-    struct gdr_error err;
-    struct notes notes = {0};
-    struct wanted w;
-    struct progress progress = {0, 0, 1.0, 0};
-    const char *input = NULL;
+/* --- the run ------------------------------------------------------------- */
 
-    memset(&w, 0, sizeof w);
-    gdr_png_options_init(&w.png_opts);
-    gdr_options_init(&opts);
-    opts.message = hold_note;
-    opts.message_context = &notes;
+/* One run of the command: what was asked for, what was read and made. */
+struct job {
+    struct gdr_options opts;
+    struct wanted w;
+    const char *input;      /* as named; "-" is standard input */
+    char *base;             /* its base name ("stdin" for "-") */
+    char *path;             /* the file the mesh was read from (-I keeps it) */
+    size_t path_size;
+    char *generated;        /* "gdr <args>", for the outputs' headers */
+    char outbase[4096];     /* the outputs' base name */
+    struct gdr_input in;
+    struct gdr_mesh mesh;
+    struct gdr_zone *zone;
+    void *plugin;
+    struct progress progress;
+    struct gdr_error err;
+};
+
+/* Parse every switch, then check them together: 0 to go on, -1 when the
+ * program is done (-h, --version), or the exit status of a usage error
+ * after printing it. */
+static int parse_command_line(struct job *j, int argc, char **argv)
+{
+    struct gdr_options *opts = &j->opts;
+    struct notes notes = {0};
+
+    gdr_png_options_init(&j->w.png_opts);
+    gdr_options_init(opts);
+    opts->message = hold_note;
+    opts->message_context = &notes;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (a[0] == '-' && a[1] == '-') {
-            int st = long_option_apply(a, &opts, &w);
+            int st = long_option_apply(a, opts, &j->w);
             if (st != 0)
-                return st < 0 ? 0 : st;
+                return st;
         } else if (a[0] == '-' && a[1] != '\0') {
-            if (gdr_options_parse(&opts, a, &err) != GDR_OK)
-                return die(err.status, err.message);
-        } else if (input) {
-            fprintf(stderr, "gdr: more than one input file (%s and %s)\n", input, a);
+            if (gdr_options_parse(opts, a, &j->err) != GDR_OK)
+                return die(j->err.status, j->err.message);
+        } else if (j->input) {
+            fprintf(stderr, "gdr: more than one input file (%s and %s)\n", j->input, a);
             return GDR_ERR_USAGE;
         } else {
-            input = a;
+            j->input = a;
         }
     }
-    if (gdr_options_check(&opts, &err) != GDR_OK)
-        return die(err.status, err.message);
-    if (!opts.quiet)
+    if (gdr_options_check(opts, &j->err) != GDR_OK)
+        return die(j->err.status, j->err.message);
+    if (!opts->quiet)
         for (int i = 0; i < notes.n; i++)
             fprintf(stderr, "gdr: %s\n", notes.text[i]);
+    opts->message = print_warning;
+    opts->message_context = NULL;
     /* 1/(2 sin theta) >= sqrt 2 exactly when theta <= 20.7048 degrees */
-    if (!opts.quiet && opts.quality && opts.min_angle > 20.7048)
+    if (!opts->quiet && opts->quality && opts->min_angle > 20.7048)
         fprintf(stderr, "gdr: note: -q%g is above 20.70 degrees, where the GDR proof of "
                         "termination does not apply; a guard stops runaway refinement\n",
-                opts.min_angle);
-    if (opts.help) {
+                opts->min_angle);
+    if (opts->help) {
         fputs(gdr_usage(), stdout);
         print_long_options(stdout);
-        return 0;
+        return -1;
     }
-    if (!input)
+    if (!j->input)
         return die(GDR_ERR_USAGE, "no input file given (gdr -h prints the usage)");
-    int from_stdin = strcmp(input, "-") == 0;
-    if (from_stdin && opts.refine)
+    if (strcmp(j->input, "-") == 0 && opts->refine)
         return die(GDR_ERR_USAGE, "-r reads a .node and an .ele file: it cannot read "
                                   "standard input ('-')");
-    if (w.stats && w.to_stdout && strcmp(w.stats, "-") == 0)
+    if (j->w.stats && j->w.to_stdout && strcmp(j->w.stats, "-") == 0)
         return die(GDR_ERR_USAGE, "only one output can go to standard output "
                                   "(--stats=- and another)");
-    if (w.to_stdout) {
+    if (j->w.to_stdout) {
         /* "--msh=-" writes that one format: the .node/.ele/.poly files that
          * are written by default are not (others asked for still are). */
-        opts.no_node_output = opts.no_ele_output = opts.no_poly_output = 1;
+        opts->no_node_output = opts->no_ele_output = opts->no_poly_output = 1;
     }
-    opts.message = print_warning;
-    opts.message_context = NULL;
-    if (!opts.quiet && isatty(STDERR_FILENO)) {
+    return 0;
+}
+
+/* The progress display: on a terminal, and not with -Q. */
+static void start_progress(struct job *j)
+{
+    if (!j->opts.quiet && isatty(STDERR_FILENO)) {
         const char *after = getenv("GDR_PROGRESS_AFTER");
-        progress.start = now_seconds();
-        progress.after = after ? atof(after) : 1.0;
-        opts.progress = show_progress;
-        opts.progress_context = &progress;
+        j->progress.start = now_seconds();
+        j->progress.after = after ? atof(after) : 1.0;
+        j->opts.progress = show_progress;
+        j->opts.progress_context = &j->progress;
     }
+}
 
-    size_t len = strlen(input) + 16;
-    char *base = input_base(from_stdin ? "stdin" : input), *path = malloc(len);
-    char *generated = command_line(argc, argv);
-    char outbase[4096];
-    if (!base || !path || !generated) {
-        free(base), free(path), free(generated);
-        return die(GDR_ERR_NOMEM, "out of memory");
-    }
+/* The names the run needs before reading: 0, or -1 when out of memory. */
+static int name_job(struct job *j, int argc, char **argv)
+{
+    j->path_size = strlen(j->input) + 16;
+    j->base = input_base(strcmp(j->input, "-") == 0 ? "stdin" : j->input);
+    j->path = malloc(j->path_size);
+    j->generated = command_line(argc, argv);
+    return j->base && j->path && j->generated ? 0 : -1;
+}
 
-    struct gdr_input in;
-    struct gdr_mesh mesh;
-    struct gdr_zone *zone = NULL;
-    void *plugin = NULL;
-    memset(&in, 0, sizeof in);
-    memset(&mesh, 0, sizeof mesh);
-    int status = 0;
+/* The zone (--zone), the plug-in (-M@), the input, and its mesh. */
+static enum gdr_status make_mesh(struct job *j)
+{
     enum gdr_status st = GDR_OK;
-    if (w.zone) {
-        st = gdr_zone_read(w.zone, &zone, &err);
-        opts.zone = zone;
+    if (j->w.zone) {
+        st = gdr_zone_read(j->w.zone, &j->zone, &j->err);
+        j->opts.zone = j->zone;
     }
-    if (st == GDR_OK && opts.strategy == '@')
-        st = gdr_strategy_load(opts.strategy_plugin, &opts.custom_strategy, &plugin, &err);
+    if (st == GDR_OK && j->opts.strategy == '@')
+        st = gdr_strategy_load(j->opts.strategy_plugin, &j->opts.custom_strategy, &j->plugin,
+                               &j->err);
     if (st == GDR_OK)
-        st = read_input(&opts, input, base, path, len, &in, &err);
+        st = read_input(&j->opts, j->input, j->base, j->path, j->path_size, &j->in, &j->err);
     if (st == GDR_OK)
-        st = gdr_triangulate(&opts, &in, &mesh, &err);
-    end_progress(&progress);
-    if (st == GDR_OK) {
-        if (w.output) {
-            if (strlen(w.output) >= sizeof outbase) {
-                st = GDR_ERR_USAGE;
-                snprintf(err.message, sizeof err.message, "--output: name too long");
-            } else {
-                strcpy(outbase, w.output);
-            }
-        } else if (gdr_output_base(base, opts.no_iteration_number, outbase,
-                                   sizeof outbase) != GDR_OK) {
-            st = GDR_ERR_USAGE;
-            snprintf(err.message, sizeof err.message, "output name too long for %s", base);
+        st = gdr_triangulate(&j->opts, &j->in, &j->mesh, &j->err);
+    return st;
+}
+
+/* The outputs' base name: --output=BASE, or the input's with -I's rule. */
+static enum gdr_status choose_outbase(struct job *j)
+{
+    if (j->w.output) {
+        if (strlen(j->w.output) >= sizeof j->outbase) {
+            snprintf(j->err.message, sizeof j->err.message, "--output: name too long");
+            return GDR_ERR_USAGE;
+        }
+        strcpy(j->outbase, j->w.output);
+    } else if (gdr_output_base(j->base, j->opts.no_iteration_number, j->outbase,
+                               sizeof j->outbase) != GDR_OK) {
+        snprintf(j->err.message, sizeof j->err.message, "output name too long for %s",
+                 j->base);
+        return GDR_ERR_USAGE;
+    }
+    return GDR_OK;
+}
+
+/* -C: 0 when the mesh is consistent (said unless -Q), else GDR_ERR_CHECK. */
+static int check_mesh(const struct job *j)
+{
+    const struct gdr_options *opts = &j->opts;
+    char report[2048];
+    /* The triangulation of a vertex set covers its convex hull -- exactly
+     * so unless refinement put (rounded) points on oblique hull edges. */
+    int convex = !opts->poly && !opts->refine && !opts->quality && !opts->area_limit &&
+                 !opts->conforming_delaunay;
+    if (gdr_check(&j->mesh, convex, report, sizeof report) != GDR_OK) {
+        fprintf(stderr, "gdr: -C: the mesh is inconsistent: %s\n", report);
+        return GDR_ERR_CHECK;
+    }
+    if (!opts->quiet)
+        fprintf(stderr, "gdr: -C: %s\n", report);
+    return 0;
+}
+
+/* All or nothing: remove the first n outputs this run wrote. */
+static void remove_outputs(const struct output *outputs, size_t n, const char *outbase)
+{
+    for (size_t j = 0; j < n; j++) {
+        char name[4200];
+        if (!outputs[j].on || outputs[j].to_stdout)
+            continue;
+        snprintf(name, sizeof name, "%s.%s", outbase, outputs[j].ext);
+        remove(name);
+        if (strcmp(outputs[j].ext, "v.node") == 0) {
+            snprintf(name, sizeof name, "%s.v.edge", outbase);
+            remove(name);
         }
     }
-    if (st != GDR_OK) {
-        status = die(st, err.message);
-        goto out;
-    }
-    if (opts.verbose)
-        fprintf(stderr, "gdr: Delaunay triangulation of %d vertices by incremental "
-                        "insertion: %.3f s\n", in.npoints, mesh.stats.seconds_construct);
-    if (opts.check) {
-        char report[2048];
-        /* The triangulation of a vertex set covers its convex hull -- exactly
-         * so unless refinement put (rounded) points on oblique hull edges. */
-        int convex = !opts.poly && !opts.refine && !opts.quality && !opts.area_limit &&
-                     !opts.conforming_delaunay;
-        if (gdr_check(&mesh, convex, report, sizeof report) != GDR_OK) {
-            fprintf(stderr, "gdr: -C: the mesh is inconsistent: %s\n", report);
-            status = GDR_ERR_CHECK;
-            goto out;
-        }
-        if (!opts.quiet)
-            fprintf(stderr, "gdr: -C: %s\n", report);
-    }
+}
+
+/* Every output asked for, then --stats; on a failure (said) none is left. */
+static enum gdr_status write_outputs(struct job *j)
+{
+    const struct gdr_options *opts = &j->opts;
+    struct wanted *w = &j->w;
+    enum gdr_status st = GDR_OK;
 
     /* the caption's quality pass (three atan2 per triangle) only for an
      * image: on every run it was a fifth of a large mesh's time */
     char caption[512] = "";
-    if (w.png)
-        png_caption(caption, sizeof caption, generated, &mesh);
-    w.png_opts.caption = caption;
-    w.png_opts.angle_bound = opts.quality ? opts.min_angle : 0;
-    int vtk_xml = w.vtk == GDR_VTK_XML_BINARY || w.vtk == GDR_VTK_XML_ASCII;
+    if (w->png)
+        png_caption(caption, sizeof caption, j->generated, &j->mesh);
+    w->png_opts.caption = caption;
+    w->png_opts.angle_bound = opts->quality ? opts->min_angle : 0;
+    int vtk_xml = w->vtk == GDR_VTK_XML_BINARY || w->vtk == GDR_VTK_XML_ASCII;
     struct output outputs[] = {
-        {!opts.no_node_output, "node", 0, NULL, gdr_write_node},
-        {!opts.no_ele_output, "ele", 0, NULL, gdr_write_ele},
-        {opts.edges, "edge", 0, NULL, gdr_write_edge},
-        {opts.neighbors, "neigh", 0, NULL, gdr_write_neigh},
-        {opts.off_file, "off", 0, NULL, gdr_write_off},
-        {opts.poly && !opts.no_poly_output, "poly", 0, NULL, gdr_write_poly},
-        {opts.voronoi, "v.node", 0, NULL, gdr_write_voronoi},
-        {w.vtk != 0, vtk_xml ? "vtu" : "vtk", w.to_stdout && !strcmp(w.to_stdout, "vtk"),
+        {!opts->no_node_output, "node", 0, NULL, gdr_write_node},
+        {!opts->no_ele_output, "ele", 0, NULL, gdr_write_ele},
+        {opts->edges, "edge", 0, NULL, gdr_write_edge},
+        {opts->neighbors, "neigh", 0, NULL, gdr_write_neigh},
+        {opts->off_file, "off", 0, NULL, gdr_write_off},
+        {opts->poly && !opts->no_poly_output, "poly", 0, NULL, gdr_write_poly},
+        {opts->voronoi, "v.node", 0, NULL, gdr_write_voronoi},
+        {w->vtk != 0, vtk_xml ? "vtu" : "vtk", w->to_stdout && !strcmp(w->to_stdout, "vtk"),
          write_vtk_any, NULL},
-        {w.msh != 0, "msh", w.to_stdout && !strcmp(w.to_stdout, "msh"), write_msh_any, NULL},
-        {w.png, "png", w.to_stdout && !strcmp(w.to_stdout, "png"), write_png_any, NULL},
+        {w->msh != 0, "msh", w->to_stdout && !strcmp(w->to_stdout, "msh"), write_msh_any, NULL},
+        {w->png, "png", w->to_stdout && !strcmp(w->to_stdout, "png"), write_png_any, NULL},
     };
     size_t nout = sizeof outputs / sizeof outputs[0], done = 0;
     for (; done < nout && st == GDR_OK; done++) {
         char name[4200];
-        snprintf(name, sizeof name, "%s.%s", outbase, outputs[done].ext);
+        snprintf(name, sizeof name, "%s.%s", j->outbase, outputs[done].ext);
         /* With -I an output may have the input's name: like Triangle, never
          * overwrite the file the mesh was read from. */
-        if (strcmp(name, path) == 0)
+        if (strcmp(name, j->path) == 0)
             outputs[done].on = 0;
         if (!outputs[done].on)
             continue;
         const struct output *o = &outputs[done];
-        const char *where = o->to_stdout ? "-" : outbase;
-        if (opts.verbose)
+        const char *where = o->to_stdout ? "-" : j->outbase;
+        if (opts->verbose)
             fprintf(stderr, "gdr: writing %s\n", o->to_stdout ? "standard output" : name);
-        st = o->write ? o->write(where, &mesh, &opts, &w, generated, &err)
-                      : o->plain(where, &mesh, &opts, generated, &err);
+        st = o->write ? o->write(where, &j->mesh, opts, w, j->generated, &j->err)
+                      : o->plain(where, &j->mesh, opts, j->generated, &j->err);
         if (st != GDR_OK) {
             /* the failed writer left nothing behind; the others go below */
             outputs[done].on = 0;
-            die(st, err.message);
+            die(st, j->err.message);
         }
     }
-    if (st == GDR_OK && w.stats && write_stats(w.stats, &in, &mesh) != 0)
+    if (st == GDR_OK && w->stats && write_stats(w->stats, &j->in, &j->mesh) != 0)
         st = GDR_ERR_IO;
-    if (st != GDR_OK) {
-        /* All or nothing: remove what this run already wrote. */
-        for (size_t j = 0; j < done; j++) {
-            char name[4200];
-            if (!outputs[j].on || outputs[j].to_stdout)
-                continue;
-            snprintf(name, sizeof name, "%s.%s", outbase, outputs[j].ext);
-            remove(name);
-            if (strcmp(outputs[j].ext, "v.node") == 0) {
-                snprintf(name, sizeof name, "%s.v.edge", outbase);
-                remove(name);
-            }
-        }
-        status = (int)st;
-        goto out;
-    }
-    if (opts.verbose)
-        print_statistics(&in, &mesh);
-    /* (splits that could not be made are reported by refinement, with the
-     * triangles they leave below the bounds: stats.stopped 4, exit 8) */
-    if (mesh.stats.stopped) {
-        struct gdr_quality q;
-        gdr_quality_compute(&mesh, &q);
-        if (mesh.stats.stopped == GDR_STOP_UNMET)
-            fprintf(stderr, "gdr: refinement ended with triangles below the bounds (see "
-                            "above); the mesh was written (smallest angle %.4g degrees)\n",
-                    q.smallest_angle);
-        else
-            fprintf(stderr, "gdr: refinement stopped by %s before every triangle met the "
-                            "bounds; the mesh was written (smallest angle %.4g degrees)\n",
-                    mesh.stats.stopped == GDR_STOP_STEINER ? "the Steiner point cap -S"
-                    : mesh.stats.stopped == GDR_STOP_TRIANGLES
-                        ? "the triangle limit --max-triangles"
-                        : "the runaway guard",
-                    q.smallest_angle);
-        status = GDR_INCOMPLETE;
-    }
+    if (st != GDR_OK)
+        remove_outputs(outputs, done, j->outbase);
+    return st;
+}
 
-out:
-    gdr_mesh_free(&mesh);
-    gdr_input_free(&in);
-    gdr_zone_free(zone);
-    gdr_strategy_unload(plugin);
-    free(base), free(path), free(generated);
+/* Refinement that stopped short (the mesh was written): said, and
+ * GDR_INCOMPLETE; else 0.  Splits that could not be made were reported by
+ * refinement itself, with the triangles they leave below the bounds. */
+static int report_stop(const struct gdr_mesh *mesh)
+{
+    if (!mesh->stats.stopped)
+        return 0;
+    struct gdr_quality q;
+    gdr_quality_compute(mesh, &q);
+    if (mesh->stats.stopped == GDR_STOP_UNMET)
+        fprintf(stderr, "gdr: refinement ended with triangles below the bounds (see "
+                        "above); the mesh was written (smallest angle %.4g degrees)\n",
+                q.smallest_angle);
+    else
+        fprintf(stderr, "gdr: refinement stopped by %s before every triangle met the "
+                        "bounds; the mesh was written (smallest angle %.4g degrees)\n",
+                mesh->stats.stopped == GDR_STOP_STEINER ? "the Steiner point cap -S"
+                : mesh->stats.stopped == GDR_STOP_TRIANGLES
+                    ? "the triangle limit --max-triangles"
+                    : "the runaway guard",
+                q.smallest_angle);
+    return GDR_INCOMPLETE;
+}
+
+/* Mesh, check, write and report: the exit status. */
+static int run_job(struct job *j)
+{
+    enum gdr_status st = make_mesh(j);
+    end_progress(&j->progress);
+    if (st == GDR_OK)
+        st = choose_outbase(j);
+    if (st != GDR_OK)
+        return die(st, j->err.message);
+    if (j->opts.verbose)
+        fprintf(stderr, "gdr: Delaunay triangulation of %d vertices by incremental "
+                        "insertion: %.3f s\n", j->in.npoints, j->mesh.stats.seconds_construct);
+    if (j->opts.check && check_mesh(j) != 0)
+        return GDR_ERR_CHECK;
+    st = write_outputs(j);
+    if (st != GDR_OK)
+        return (int)st;
+    if (j->opts.verbose)
+        print_statistics(&j->in, &j->mesh);
+    return report_stop(&j->mesh);
+}
+
+static void free_job(struct job *j)
+{
+    gdr_mesh_free(&j->mesh);
+    gdr_input_free(&j->in);
+    gdr_zone_free(j->zone);
+    gdr_strategy_unload(j->plugin);
+    free(j->base), free(j->path), free(j->generated);
+}
+
+int main(int argc, char **argv)
+{
+    struct job job;
+    memset(&job, 0, sizeof job);
+    job.progress.after = 1.0;
+    int st = parse_command_line(&job, argc, argv);
+    if (st != 0)
+        return st < 0 ? 0 : st;
+    start_progress(&job);
+    if (name_job(&job, argc, argv) != 0) {
+        free_job(&job);
+        return die(GDR_ERR_NOMEM, "out of memory");
+    }
+    int status = run_job(&job);
+    free_job(&job);
     return status;
 }
