@@ -1142,22 +1142,21 @@ static void refine_free(struct refine *R)
     strategy_view_free(&R->view);
 }
 
-enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
-                            struct gdr_stats *stats, struct gdr_error *err)
+/* The run's state before the loop: 0, or -1 when out of memory. */
+static int refine_start(struct refine *R, struct run *r, const struct refine_params *P,
+                        struct gdr_stats *stats)
 {
-    const struct gdr_input *in = r->in;
-    struct refine R;
-    memset(&R, 0, sizeof R);
-    R.r = r;
-    R.P = P;
-    R.m = &r->mesh;
-    R.s = &r->scratch;
-    R.stats = stats;
-    R.custom = P->custom;
-    R.strategy = P->strategy;
-    R.place.rng = P->rng_seed;
-    R.cap = P->max_steiner != REFINE_UNLIMITED ? P->max_steiner : INT32_MAX / 8;
-    R.lens_cos2 = 1; /* within the proof, or no angle bound: no lens */
+    memset(R, 0, sizeof *R);
+    R->r = r;
+    R->P = P;
+    R->m = &r->mesh;
+    R->s = &r->scratch;
+    R->stats = stats;
+    R->custom = P->custom;
+    R->strategy = P->strategy;
+    R->place.rng = P->rng_seed;
+    R->cap = P->max_steiner != REFINE_UNLIMITED ? P->max_steiner : INT32_MAX / 8;
+    R->lens_cos2 = 1; /* within the proof, or no angle bound: no lens */
     /* Above the proof, a vertex apart from a subsegment that sees it at more
      * than 180 - 2 theta splits it (Triangle's lens); within it, none does.
      * Measured against all splitting at once and none (examples, Triangle's
@@ -1166,70 +1165,256 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
      * (1.001, 1.018); q20 1.001 (none: 1.000). */
     if (!P->theory && P->sin2_theta > 0) {
         double c = cos(GEOM_PI - 2 * P->theta);
-        R.lens_cos2 = c * c;
+        R->lens_cos2 = c * c;
     }
-    encroach_init(&R.occupied);
-    enum gdr_status st = GDR_OK;
-    if (queue_init(&R.queue) || setup_vertices(&R) || setup_attributes(&R) ||
-        !(R.reported = gdr_calloc((size_t)R.arms.nverts0 + 1, 1))) {
-        refine_free(&R);
-        return run_fail(err, GDR_ERR_NOMEM, "out of memory");
-    }
+    encroach_init(&R->occupied);
+    if (queue_init(&R->queue) || setup_vertices(R) || setup_attributes(R) ||
+        !(R->reported = gdr_calloc((size_t)R->arms.nverts0 + 1, 1)))
+        return -1;
+    return 0;
+}
 
-    struct mesh *m = R.m;
-    int nomem = 0;
-    /*
-     * The runaway guard.  Delaunay refinement that cannot reach its bound
-     * (above 20.7 degrees there is no proof) creates ever shorter edges; no
-     * mesh gdr is asked for needs an edge 2^30 times shorter than both the
-     * shortest edge of the input triangulation and the side of the smallest
-     * area bound.  A point that would make one stops the loop.
-     */
+/* The squared length of the shortest edge of the domain. */
+static double shortest_edge2(const struct mesh *m)
+{
     double lmin = INFINITY;
     for (int t = 0; t < m->ntris; t++)
         if (mesh_in_domain(m, t))
             for (int i = 0; i < 3; i++) {
                 double d = geom_dist2(mesh_point(m, m->tv[3 * t + mesh_next(i)]),
-                                 mesh_point(m, m->tv[3 * t + mesh_prev(i)]));
+                                      mesh_point(m, m->tv[3 * t + mesh_prev(i)]));
                 if (d < lmin)
                     lmin = d;
             }
+    return lmin;
+}
+
+/* The smallest area bound, global or regional (INFINITY if none). */
+static double smallest_area_bound(const struct refine_params *P)
+{
     double amin = P->area_bound > 0 ? P->area_bound : INFINITY;
     for (int k = 1; k < P->nregion_area; k++)
         if (P->region_area[k] > 0 && P->region_area[k] < amin)
             amin = P->region_area[k];
+    return amin;
+}
+
+/* The signed area of triangle t. */
+static double triangle_area(const struct mesh *m, int t)
+{
+    const double *a = mesh_point(m, m->tv[3 * t]), *b = mesh_point(m, m->tv[3 * t + 1]),
+                 *c = mesh_point(m, m->tv[3 * t + 2]);
+    return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+}
+
+/* Area bounds say up front how big the mesh will be: a triangle of area A
+ * under bound B becomes about 2 A / B triangles.  The estimate, so that a
+ * request beyond --max-triangles is refused before the memory is spent. */
+static double estimated_triangles(const struct refine *R)
+{
+    const struct refine_params *P = R->P;
+    const struct mesh *m = R->m;
+    double estimate = 0;
+    for (int t = 0; t < m->ntris; t++) {
+        if (!mesh_in_domain(m, t))
+            continue;
+        double bound = P->area_bound;
+        int reg = m->treg[t];
+        if (reg > 0 && reg < P->nregion_area && P->region_area[reg] > 0 &&
+            (bound <= 0 || P->region_area[reg] < bound))
+            bound = P->region_area[reg];
+        if (bound <= 0)
+            continue;
+        estimate += 2 * triangle_area(m, t) / bound;
+    }
+    return estimate;
+}
+
+/*
+ * The runaway guard.  Delaunay refinement that cannot reach its bound
+ * (above 20.7 degrees there is no proof) creates ever shorter edges; no
+ * mesh gdr is asked for needs a vertex 2^30 times closer to another than
+ * the local feature size (bounded below from the input triangulation) and
+ * the side of the smallest area bound.  A point that would be one stops
+ * the loop (R->tiny2).  Inside the proof the margin shrinks so that the
+ * guard stays below half of what Theorem 6.4 guarantees (R->proven).
+ */
+static void set_guard(struct refine *R, double amin)
+{
     /* The guard's scale is the local feature size, not the shortest edge:
      * a vertex 1e-10 from a segment needs edges of 1e-10 next to it, and
      * the theorem bounds edges by lfs (Theorem 6.4: R(p) >= lfs(p) / D). */
-    double lfs2 = lfs_lower_bound2(&R);
-    double dmax = proof_constant(&R);
+    double lfs2 = lfs_lower_bound2(R);
+    double dmax = proof_constant(R);
     double margin2 = ldexp(1.0, -60);
     if (dmax > 0 && 4 * dmax * dmax > 1 / margin2)
         margin2 = 1 / (4 * dmax * dmax);
-    R.proven = dmax;
-    R.tiny2 = (lfs2 < amin ? lfs2 : amin) * margin2;
+    R->proven = dmax;
+    R->tiny2 = (lfs2 < amin ? lfs2 : amin) * margin2;
+}
 
-    strategy_view_init(&R.view, m, r->exponent, view_bad, &R, R.tiny2, P->lens);
-    /* Area bounds say up front how big the mesh will be: a triangle of area
-     * A under bound B becomes about 2 A / B triangles.  Refuse a request
-     * beyond the limit before spending the memory on it. */
-    if (P->max_triangles != REFINE_UNLIMITED && (P->area_bound > 0 || P->nregion_area > 0)) {
-        double estimate = 0;
-        for (int t = 0; t < m->ntris; t++) {
-            if (!mesh_in_domain(m, t))
-                continue;
-            double bound = P->area_bound;
-            int reg = m->treg[t];
-            if (reg > 0 && reg < P->nregion_area && P->region_area[reg] > 0 &&
-                (bound <= 0 || P->region_area[reg] < bound))
-                bound = P->region_area[reg];
-            if (bound <= 0)
-                continue;
-            const double *a = mesh_point(m, m->tv[3 * t]), *b = mesh_point(m, m->tv[3 * t + 1]),
-                         *c = mesh_point(m, m->tv[3 * t + 2]);
-            double area = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-            estimate += 2 * area / bound;
+/* ... and a budget of Steiner points (R->cap) outside the proof: a mesh
+ * whose every edge were as short as the shortest input edge (or the
+ * smallest area bound) would have about domain area / that squared points;
+ * graded meshes need far fewer, so GUARD_FACTOR times that is never
+ * reached by a refinement that ends. */
+static void set_budget(struct refine *R, double lmin, double amin)
+{
+    const struct mesh *m = R->m;
+    double area = 0;
+    for (int t = 0; t < m->ntris; t++)
+        if (mesh_in_domain(m, t))
+            area += triangle_area(m, t);
+    double unit = lmin < amin ? lmin : amin;
+    double budget = GUARD_FACTOR * (area / unit) + GUARD_FACTOR * (double)R->r->in->npoints +
+                    10000;
+    R->cap = budget < (double)(INT32_MAX / 8) ? (long)budget : INT32_MAX / 8;
+}
+
+/* The work there is at the start: encroached subsegments first (split at
+ * once), then every bad triangle into the queue.  0, or -1 when out of
+ * memory. */
+static int queue_initial_work(struct refine *R)
+{
+    const struct mesh *m = R->m;
+    int nomem = 0;
+    for (int t = 0; t < m->ntris && !nomem; t++)
+        if (mesh_in_domain(m, t))
+            for (int i = 0; i < 3; i++)
+                nomem |= check_subsegment(R, 3 * t + i) != 0;
+    nomem |= drain_segments(R) != 0;
+    for (int t = 0; t < m->ntris && !nomem; t++)
+        if (mesh_in_domain(m, t))
+            nomem |= push_bad(R, t) != 0;
+    return nomem ? -1 : 0;
+}
+
+/* A skinny triangle forced by a small input angle (refine.c's header) is
+ * kept, counted, and its angle reported once: 1 when bad triangle t is one. */
+static int kept_for_small_angle(struct refine *R, int t, int bad)
+{
+    const struct refine_params *P = R->P;
+    int apex;
+    if (!(P->sin2_theta > 0 && bad <= NBUCKETS && !too_big(R, t) &&
+          (apex = arms_protected_triangle(&R->arms, t)) >= 0))
+        return 0;
+    R->stats->protected_triangles++;
+    if (!R->reported[apex]) {
+        R->reported[apex] = 1;
+        arms_report_small_angle(&R->arms, apex, R->r->exponent, R->r->in->first_index, P->warn);
+    }
+    return 1;
+}
+
+/* Split bad triangle e.t: 0, or -1 when out of memory. */
+static int split_bad(struct refine *R, const struct bad *e)
+{
+    long before = R->steiner;
+    int res = refine_triangle(R, e->t);
+    if (res == TRI_NOMEM)
+        return -1;
+    if (res != TRI_REQUEUE)
+        return 0;
+    /* The segments in the way are split first; if none of them could be
+     * (-Y, or too short for double precision), retrying would loop: the
+     * triangle stays as it is. */
+    int nomem = drain_segments(R) != 0;
+    if (R->steiner == before)
+        R->stats->unsplittable++;
+    else if (queue_still_there(R->m, e) && mesh_in_domain(R->m, e->t))
+        nomem |= push_bad(R, e->t) != 0;
+    /* (a destroyed triangle's successors were queued as created) */
+    return nomem ? -1 : 0;
+}
+
+/* The loop: encroached subsegments first, then the queue's next bad
+ * triangle, until none is left, the guard fires or a cap is reached
+ * (*capped: stopped with work left).  0, or -1 when out of memory. */
+static int refine_loop(struct refine *R, int *capped)
+{
+    struct mesh *m = R->m;
+    struct bad e;
+    unsigned long iterations = 0;
+    int nomem = 0;
+    while (!nomem && !R->guarded) {
+        if (R->nenc > 0) {
+            nomem |= drain_segments(R) != 0;
+            if ((R->steiner >= R->cap || R->limited) && R->nenc > 0) {
+                *capped = 1;
+                break;
+            }
+            continue;
         }
+        if (!queue_pop(&R->queue, &e))
+            break;
+        int bad = queue_still_there(m, &e) && mesh_in_domain(m, e.t) ? badness(R, e.t, NULL) : 0;
+        if (!bad || kept_for_small_angle(R, e.t, bad))
+            continue;
+        if (R->steiner >= R->cap || at_triangle_limit(R)) {
+            *capped = 1;
+            break;
+        }
+        if (R->P->progress && (++iterations & 4095) == 0)
+            report_progress(R);
+        nomem |= split_bad(R, &e) != 0;
+    }
+    return nomem ? -1 : 0;
+}
+
+/* How the run ended, into the status and stats->stopped; the precision
+ * guard's warning (lmin: the shortest edge, squared). */
+static enum gdr_status refine_end(struct refine *R, int nomem, int capped, double lmin,
+                                  struct gdr_error *err)
+{
+    const struct refine_params *P = R->P;
+    struct gdr_stats *stats = R->stats;
+    enum gdr_status st = GDR_OK;
+    if (nomem)
+        st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
+    else if (R->guarded && R->proven && !R->precision)
+        st = run_fail(err, GDR_ERR_INTERNAL,
+                      "the runaway guard fired inside the proven range (bound %g degrees, "
+                      "every input angle above 60): Theorem 6.4 keeps every insertion "
+                      "radius above lfs / %.4g and the guard lies below half of that; this is "
+                      "an internal error, please report it with the input",
+                      P->theta_degrees, R->proven);
+    else if (R->guarded)
+        stats->stopped = GDR_STOP_GUARD;
+    else if (!capped && (P->sin2_theta > 0 || P->area_bound > 0 || P->nregion_area > 0) &&
+             unmet_bounds(R) > 0)
+        stats->stopped = GDR_STOP_UNMET;
+    if (R->precision) {
+        char msg[400];
+        int ex = R->r->exponent;
+        snprintf(msg, sizeof msg,
+                 "refinement reached the limit of double precision near (%.17g, %.17g): "
+                 "a vertex would lie closer to another than 1/16 of the spacing of "
+                 "doubles there; the input has a feature (such as a segment of length "
+                 "%.3g) too small for its coordinates' magnitude to be meshed to the bound",
+                 ldexp(R->precision_at[0], ex), ldexp(R->precision_at[1], ex),
+                 ldexp(sqrt(lmin), ex));
+        warn_add(P->warn, WARN_PRECISION, 0, "%s", msg);
+    }
+    else if (capped && R->limited)
+        stats->stopped = GDR_STOP_TRIANGLES;
+    else if (capped)
+        stats->stopped = P->max_steiner != REFINE_UNLIMITED ? GDR_STOP_STEINER : GDR_STOP_GUARD;
+    return st;
+}
+
+enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
+                            struct gdr_stats *stats, struct gdr_error *err)
+{
+    struct refine R;
+    if (refine_start(&R, r, P, stats) != 0) {
+        refine_free(&R);
+        return run_fail(err, GDR_ERR_NOMEM, "out of memory");
+    }
+    double lmin = shortest_edge2(R.m), amin = smallest_area_bound(P);
+    set_guard(&R, amin);
+    strategy_view_init(&R.view, R.m, r->exponent, view_bad, &R, R.tiny2, P->lens);
+    if (P->max_triangles != REFINE_UNLIMITED && (P->area_bound > 0 || P->nregion_area > 0)) {
+        double estimate = estimated_triangles(&R);
         if (estimate > (double)P->max_triangles) {
             refine_free(&R);
             return run_fail(err, GDR_ERR_USAGE,
@@ -1238,111 +1423,11 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
                             estimate, P->max_triangles);
         }
     }
-    /* ... and a budget: a mesh whose every edge were as short as the
-     * shortest input edge (or the smallest area bound) would have about
-     * domain area / that squared points; graded meshes need far fewer, so
-     * GUARD_FACTOR times that is never reached by a refinement that ends. */
-    if (P->max_steiner == REFINE_UNLIMITED && !R.proven) {
-        double area = 0;
-        for (int t = 0; t < m->ntris; t++)
-            if (mesh_in_domain(m, t)) {
-                const double *a = mesh_point(m, m->tv[3 * t]), *b = mesh_point(m, m->tv[3 * t + 1]),
-                             *c = mesh_point(m, m->tv[3 * t + 2]);
-                area += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-            }
-        double unit = lmin < amin ? lmin : amin;
-        double budget = GUARD_FACTOR * (area / unit) + GUARD_FACTOR * (double)in->npoints + 10000;
-        R.cap = budget < (double)(INT32_MAX / 8) ? (long)budget : INT32_MAX / 8;
-    }
-    /* Encroached subsegments first, then every bad triangle. */
-    for (int t = 0; t < m->ntris && !nomem; t++)
-        if (mesh_in_domain(m, t))
-            for (int i = 0; i < 3; i++)
-                nomem |= check_subsegment(&R, 3 * t + i) != 0;
-    nomem |= drain_segments(&R) != 0;
-    for (int t = 0; t < m->ntris && !nomem; t++)
-        if (mesh_in_domain(m, t))
-            nomem |= push_bad(&R, t) != 0;
-    struct bad e;
-    int capped = 0; /* stopped with work left */
-    unsigned long iterations = 0;
-    while (!nomem && !R.guarded) {
-        if (R.nenc > 0) {
-            nomem |= drain_segments(&R) != 0;
-            if ((R.steiner >= R.cap || R.limited) && R.nenc > 0) {
-                capped = 1;
-                break;
-            }
-            continue;
-        }
-        if (!queue_pop(&R.queue, &e))
-            break;
-        int bad = queue_still_there(m, &e) && mesh_in_domain(m, e.t) ? badness(&R, e.t, NULL) : 0;
-        if (!bad)
-            continue;
-        int apex;
-        if (P->sin2_theta > 0 && bad <= NBUCKETS && !too_big(&R, e.t) &&
-            (apex = arms_protected_triangle(&R.arms, e.t)) >= 0) {
-            stats->protected_triangles++;
-            if (!R.reported[apex]) {
-                R.reported[apex] = 1;
-                arms_report_small_angle(&R.arms, apex, r->exponent, in->first_index,
-                                        P->warn);
-            }
-            continue;
-        }
-        if (R.steiner >= R.cap || at_triangle_limit(&R)) {
-            capped = 1;
-            break;
-        }
-        if (P->progress && (++iterations & 4095) == 0)
-            report_progress(&R);
-        long before = R.steiner;
-        int res = refine_triangle(&R, e.t);
-        if (res == TRI_NOMEM) {
-            nomem = 1;
-        } else if (res == TRI_REQUEUE) {
-            /* The segments in the way are split first; if none of them could
-             * be (-Y, or too short for double precision), retrying would
-             * loop: the triangle stays as it is. */
-            nomem |= drain_segments(&R) != 0;
-            if (R.steiner == before)
-                stats->unsplittable++;
-            else if (queue_still_there(m, &e) && mesh_in_domain(m, e.t))
-                nomem |= push_bad(&R, e.t) != 0;
-            /* (a destroyed triangle's successors were queued as created) */
-        }
-    }
-    if (nomem)
-        st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
-    else if (R.guarded && R.proven && !R.precision)
-        st = run_fail(err, GDR_ERR_INTERNAL,
-                      "the runaway guard fired inside the proven range (bound %g degrees, "
-                      "every input angle above 60): Theorem 6.4 keeps every insertion "
-                      "radius above lfs / %.4g and the guard lies below half of that; this is "
-                      "an internal error, please report it with the input",
-                      P->theta_degrees, R.proven);
-    else if (R.guarded)
-        stats->stopped = GDR_STOP_GUARD;
-    else if (!capped && (P->sin2_theta > 0 || P->area_bound > 0 || P->nregion_area > 0) &&
-             unmet_bounds(&R) > 0)
-        stats->stopped = GDR_STOP_UNMET;
-    if (R.precision) {
-        char msg[400];
-        int ex = r->exponent;
-        snprintf(msg, sizeof msg,
-                 "refinement reached the limit of double precision near (%.17g, %.17g): "
-                 "a vertex would lie closer to another than 1/16 of the spacing of "
-                 "doubles there; the input has a feature (such as a segment of length "
-                 "%.3g) too small for its coordinates' magnitude to be meshed to the bound",
-                 ldexp(R.precision_at[0], ex), ldexp(R.precision_at[1], ex),
-                 ldexp(sqrt(lmin), ex));
-        warn_add(P->warn, WARN_PRECISION, 0, "%s", msg);
-    }
-    else if (capped && R.limited)
-        stats->stopped = GDR_STOP_TRIANGLES;
-    else if (capped)
-        stats->stopped = P->max_steiner != REFINE_UNLIMITED ? GDR_STOP_STEINER : GDR_STOP_GUARD;
+    if (P->max_steiner == REFINE_UNLIMITED && !R.proven)
+        set_budget(&R, lmin, amin);
+    int capped = 0;
+    int nomem = queue_initial_work(&R) != 0 || refine_loop(&R, &capped) != 0;
+    enum gdr_status st = refine_end(&R, nomem, capped, lmin, err);
     stats->steiner_points += R.steiner;
     r->vtype = R.vtype; /* the point types, for the output */
     R.vtype = NULL;
