@@ -508,12 +508,11 @@ static int is_corner(const struct refine_arms *A, int x)
  * ratio of their lengths, a power of two times that of the input's arms;
  * at an obtuse corner most ratios make the corner triangle skinny again at
  * every level, and refinement ping-pongs between the arms down to the
- * guard (a pentagon's 100.9-degree corner at -q32: 183 triangles, an edge
- * of 5.8e-10).  Equal arms make a corner triangle with angles
- * (180 - corner) / 2.  (Shells, as at small angles, also equalise, but
- * move points off the midpoints everywhere and grow meshes: slots.poly
- * -q33 114 -> 181.)  Only with -p: on a point set's hull the midpoints of
- * dyadic coordinates are exact and keep the mesh exactly convex.
+ * guard.  Equal arms make a corner triangle with angles (180 - corner) / 2.
+ * (Shells, as at small angles, also equalise, but move points off the
+ * midpoints everywhere and grow meshes; the cases: tools/BENCHMARKS.md,
+ * "Refinement's rules".)  Only with -p: on a point set's hull the midpoints
+ * of dyadic coordinates are exact and keep the mesh exactly convex.
  */
 static double matched_split(struct refine *R, int a, int b)
 {
@@ -1158,11 +1157,9 @@ static int refine_start(struct refine *R, struct run *r, const struct refine_par
     R->cap = P->max_steiner != REFINE_UNLIMITED ? P->max_steiner : INT32_MAX / 8;
     R->lens_cos2 = 1; /* within the proof, or no angle bound: no lens */
     /* Above the proof, a vertex apart from a subsegment that sees it at more
-     * than 180 - 2 theta splits it (Triangle's lens); within it, none does.
-     * Measured against all splitting at once and none (examples, Triangle's
-     * samples; geometric means of the counts over Triangle's): q25 1.035
-     * (1.093 at once, 1.037 none), q30 1.021 (1.029, 1.035), q33 1.014
-     * (1.001, 1.018); q20 1.001 (none: 1.000). */
+     * than 180 - 2 theta splits it (Triangle's lens); within it, none does:
+     * fewer triangles than splitting at once or never (tools/BENCHMARKS.md,
+     * "Refinement's rules"). */
     if (!P->theory && P->sin2_theta > 0) {
         double c = cos(GEOM_PI - 2 * P->theta);
         R->lens_cos2 = c * c;

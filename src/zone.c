@@ -74,22 +74,11 @@
  * midpoint.  Above 20.7 degrees, where the core gives no disk, the search
  * uses 0.3 r (the proof's disk at 10 degrees).
  *
- * Measured (tools/zone_figures.py, examples/mri/head.poly, -pq<angle>a0.004,
- * -Mc -> -Mz; crossings: edges meeting the polyline farther than 1e-9 of the
- * domain from both ends, for the image half a pixel):
- *                 share of Steiner points in the zone   crossings
- *   q10 polyline  2.6% -> 7.0%                          121 -> 57
- *   q10 image     3.2% -> 6.1%                          105 -> 63
- *   q15 polyline  3.2% -> 6.0%                          121 -> 56
- *   q20 polyline  2.2% -> 2.3%  (the disk is 1.6% of r) 117 -> 100
- *   q30 polyline  3.0% -> 7.4%                          122 -> 38
- * For the image the count at 1e-9 does not fall (q10: 121 -> 123): its
- * ridge lies ~0.16 pixel (median) from the polyline it was drawn from, so
- * its points are on that line only to within the image's resolution.
- * Step 2 is a trade: proposing the circumcentre instead put fewer points in
- * the zone (5.7% at q10, 4.4% at q15) but crossed less (23 at q10), as a
- * vertex beside the line, not on it, keeps its neighbours on the line from
- * joining up.  The issue asks for points in the zone; step 2 stays.
+ * Against -Mc, -Mz puts about twice the share of Steiner points into the
+ * zone and halves the edges crossing the centre line, except near 20
+ * degrees, where the selection disk is too small to choose in; step 2
+ * trades some crossings for points in the zone, which the issue asks for.
+ * The measurements behind these rules: tools/BENCHMARKS.md, "-Mz's rules".
  *
  * Determinism: the candidate points use constant unit vectors, never sin or
  * cos, whose last bit differs between C libraries; the ridge is integer
@@ -1000,9 +989,8 @@ static void zone_sort(struct zone_candidate *c, int n, double tie_dist)
  * The disk searched: the selection disk when the proof applies.  Above
  * 20.7 degrees the core gives no region (radius 0, a hint only); then 0.3
  * r, the proof's disk at 10 degrees, which keeps every new vertex at least
- * 0.7 r from the old ones (the circumdisk is empty).  Measured at -q25 /
- * -q30 (polyline): r/10 gave 79 / 76 crossings, 0.2 r 53 / 48, 0.3 r 24 /
- * 38, with as many Steiner points, no fallback, no runaway (-q34 too).
+ * 0.7 r from the old ones (the circumdisk is empty); of r/10, 0.2 r and
+ * 0.3 r it crossed the line least, with as many Steiner points.
  */
 static double zone_disk(const struct gdr_bad_triangle *t)
 {
@@ -1183,9 +1171,8 @@ static int zone_triangle(void *user, const struct gdr_bad_triangle *t,
         return 1;
     /* The size target: the off-centre, or the nearest point to it of the
      * paper's circle (the disk without the proof).  The line is then sought
-     * in the whole region.  Measured (tools/zone_figures.py, polyline zone,
-     * -q10/15/20): targeting the off-centre itself in E(t) gave 38/84/103
-     * crossing edges, this 23/65/108 (the circle alone: 31/58/105). */
+     * in the whole region: fewer crossings than either the off-centre
+     * itself or the circle alone. */
     double target[2] = {t->offcentre[0], t->offcentre[1]};
     double dx = target[0] - o[0], dy = target[1] - o[1], d = sqrt(dx * dx + dy * dy);
     double RT = t->in_theory ? t->region_radius * (1 - 1e-9) : R;
@@ -1226,11 +1213,9 @@ static int zone_triangle(void *user, const struct gdr_bad_triangle *t,
             out[0] = c[k].p[0], out[1] = c[k].p[1];
             return 0;
         }
-    /* Out of reach: the circumcentre, as -Mc.  Measured on examples/mri
-     * (-q10a0.01, before step 1 existed): heading for the nearest point of
-     * the zone instead put fewer vertices into it (6.7% of the Steiner
-     * points, not 9.9%) and made 6% more of them, as points off the centre
-     * leave more triangles to split. */
+    /* Out of reach: the circumcentre, as -Mc; heading for the zone instead
+     * put fewer vertices into it, as points off the centre leave more
+     * triangles to split. */
     out[0] = o[0], out[1] = o[1];
     return 0;
 }
