@@ -1209,17 +1209,12 @@ static double triangle_area(const struct mesh *m, int t)
  * request beyond --max-triangles is refused before the memory is spent. */
 static double estimated_triangles(const struct refine *R)
 {
-    const struct refine_params *P = R->P;
     const struct mesh *m = R->m;
     double estimate = 0;
     for (int t = 0; t < m->ntris; t++) {
         if (!mesh_in_domain(m, t))
             continue;
-        double bound = P->area_bound;
-        int reg = m->treg[t];
-        if (reg > 0 && reg < P->nregion_area && P->region_area[reg] > 0 &&
-            (bound <= 0 || P->region_area[reg] < bound))
-            bound = P->region_area[reg];
+        double bound = area_bound_at(R, m->treg[t]);
         if (bound <= 0)
             continue;
         estimate += 2 * triangle_area(m, t) / bound;
