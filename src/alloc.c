@@ -6,8 +6,9 @@
  * A second countdown, GDR_FAIL_WRITE=n, makes the n-th write of an output
  * file fail with ENOSPC (io_write.c asks gdr_write_should_fail()).  That
  * build exists only for the out-of-memory and failed-write tests
- * (tests/test_out_of_memory.py, tests/test_safe_output.py); the two countdowns are the only process-wide
- * state in the library and are absent from the normal build.
+ * (tests/test_out_of_memory.py, tests/test_safe_output.py); the two
+ * countdowns are the only process-wide state in the library and are absent
+ * from the normal build.
  */
 #include "alloc.h"
 

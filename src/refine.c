@@ -41,13 +41,13 @@
  *
  * Termination.  For theta <= 20.7 degrees the paper's proof applies.
  * Above it, a guard stops the loop when a point would be inserted 2^30
- * times closer to a vertex than the shortest input edge and the smallest
- * area bound allow, or when the Steiner points exceed a budget of
- * GUARD_FACTOR times the count of a uniform mesh at that finest scale
- * (see refine_mesh); -S caps it as the user says, and --max-triangles caps
- * the live triangles (memory), whatever the bounds ask for.  The mesh is
- * still valid and is written; stats.stopped tells why it may miss the
- * bound.
+ * times closer to a vertex than a lower bound on the local feature size
+ * and the smallest area bound allow (set_guard), or when the Steiner
+ * points exceed a budget of GUARD_FACTOR times the count of a uniform mesh
+ * at the scale of the shortest input edge or the smallest area bound
+ * (set_budget); -S caps it as the user says, and --max-triangles caps the
+ * live triangles (memory), whatever the bounds ask for.  The mesh is still
+ * valid and is written; stats.stopped tells why it may miss the bound.
  *
  * Attributes.  With input vertex attributes, every created vertex gets
  * them interpolated linearly as it is made (run.h vattr): from the ends of
