@@ -194,9 +194,8 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
                      *c = mesh_point(m, tv[2]);
         if (!v->bad(v->ctx, a, b, c, m->treg[v->near[k]]))
             continue;
-        double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
-        double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy, d = 2 * (bx * cy - by * cx);
-        double cc[2] = {a[0] + (cy * b2 - by * c2) / d, a[1] + (bx * c2 - cx * b2) / d};
+        double cc[2];
+        geom_circumcentre(a, b, c, cc);
         if (!isfinite(cc[0]) || !isfinite(cc[1]))
             continue;
         /* cc, or (with the proof) the nearest point to it that this
@@ -207,8 +206,8 @@ void place_opt_triangle(struct place_state *st, const struct place_triangle *t, 
          * off-centre-quality point serves both */
         struct place_triangle nt = *t;
         nt.corner[0] = a, nt.corner[1] = b, nt.corner[2] = c;
-        double l0 = geom_dist2(b, c), l1 = geom_dist2(c, a), l2 = geom_dist2(a, b);
-        nt.shortest = l0 <= l1 ? (l0 <= l2 ? 0 : 2) : (l1 <= l2 ? 1 : 2);
+        double l[3] = {geom_dist2(b, c), geom_dist2(c, a), geom_dist2(a, b)};
+        nt.shortest = geom_shortest(l);
         nt.centre[0] = cc[0], nt.centre[1] = cc[1];
         double no[2];
         place_offcentre(&nt, no);
