@@ -943,7 +943,7 @@ static int excused(const struct refine *R, int t)
     double l[3];
     for (int i = 0; i < 3; i++)
         l[i] = geom_dist2(mesh_point(m, tv[mesh_next(i)]), mesh_point(m, tv[mesh_prev(i)]));
-    int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+    int k = geom_shortest(l);
     int p = tv[mesh_next(k)], q = tv[mesh_prev(k)], x = tv[k];
     /* candidate apexes: p, q, the apexes of their arms, their far ends */
     int cand[8], n = 0;

@@ -11,14 +11,15 @@
  */
 #include "selection.h"
 
+#include "geom.h"
+
 #include <math.h>
 
 #define SELECTION_MARGIN 1e-12
 
 static double sel_dist(const double *a, const double *b)
 {
-    double dx = a[0] - b[0], dy = a[1] - b[1];
-    return sqrt(dx * dx + dy * dy);
+    return sqrt(geom_dist2(a, b));
 }
 
 void selection_init(struct selection *s, enum gdr_region kind, int confined,
