@@ -6,8 +6,9 @@
  * A second countdown, GDR_FAIL_WRITE=n, makes the n-th write of an output
  * file fail with ENOSPC (io_write.c asks gdr_write_should_fail()).  That
  * build exists only for the out-of-memory and failed-write tests
- * (tests/test_out_of_memory.py, tests/test_safe_output.py); the two countdowns are the only process-wide
- * state in the library and are absent from the normal build.
+ * (tests/test_out_of_memory.py, tests/test_safe_output.py); the two
+ * countdowns are the only process-wide state in the library and are absent
+ * from the normal build.
  */
 #include "alloc.h"
 
@@ -75,7 +76,7 @@ void *gdr_malloc_array(size_t count, size_t size)
     return gdr_malloc(count * size);
 }
 
-int gdr_grow(void **p, int *cap, int need, size_t elem)
+int gdr_grow_slow(void **p, int *cap, int need, size_t elem)
 {
     if (need <= *cap)
         return 0;
