@@ -30,6 +30,7 @@
 #define GDR_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #ifdef __cplusplus
@@ -207,6 +208,25 @@ enum gdr_status gdr_zone_read(const char *spec, struct gdr_zone **zone,
                               struct gdr_error *err);
 void gdr_zone_free(struct gdr_zone *zone);
 double gdr_zone_distance(const struct gdr_zone *zone, double x, double y);
+
+/* What a picture of a zone needs (--png draws it, gdr_png_options.zone),
+ * borrowed from the zone and valid while it lives.  An image (width > 0):
+ * the zone is its pixels darker than threshold, and beyond the rectangle
+ * the border pixels' (gdr_zone_distance clamps a point to the image first);
+ * polylines (width 0): the points within half_width of them.  The centre
+ * line: segments (ax ay bx by each; a == b is a point), the polylines, or
+ * an image's ridge points, which links (the same layout) join between
+ * adjacent pixels.  gdr_zone_shape(NULL, s) empties s. */
+struct gdr_zone_shape {
+    long width, height;         /* the image's pixels; 0 for polylines */
+    const uint16_t *pixels;     /* width * height samples, row 0 at the top (y1) */
+    double threshold;           /* a sample below this is in the zone */
+    double rect[4];             /* x0, y0, x1, y1: the world rectangle of the pixels */
+    double half_width;          /* polylines */
+    long nsegments, nlinks;
+    const double *segments, *links;
+};
+void gdr_zone_shape(const struct gdr_zone *zone, struct gdr_zone_shape *shape);
 
 /*
  * Options: one field per switch of the command line, in Triangle's switch

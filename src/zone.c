@@ -56,7 +56,9 @@
  * The centre line.  For polylines, the polylines themselves.  For an image,
  * its ridge of darkest values, found once when the image is read, to a
  * fraction of a pixel (zone_ridge: smoothing, then a Newton step across the
- * valley at each dark pixel), and kept as points.
+ * valley at each dark pixel), and kept as points.  For pictures (--png,
+ * gdr_zone_shape) the points of adjacent pixels are also joined by links,
+ * which only drawings use.
  *
  * The strategy (zone_strategy, see zone.h) prefers, in this order:
  *   1. a point of the centre line inside the selection disk, the one nearest
@@ -127,6 +129,9 @@ struct gdr_zone {
     double px, py;             /* a pixel's width and height in the world */
     uint16_t *value;           /* w * h samples, row 0 at the top (y1) */
     int32_t *nearest;          /* w * h: index of the nearest dark pixel */
+    double threshold;          /* darker than this is in the zone (T * maxval) */
+    long nlinks;
+    double *links;             /* 4 * nlinks: ridge points of adjacent pixels, joined */
     /* polylines */
     double half_width;
     long nseg;
@@ -249,7 +254,30 @@ void gdr_zone_free(struct gdr_zone *z)
     gdr_free(z->nearest);
     gdr_free(z->seg);
     gdr_free(z->box);
+    gdr_free(z->links);
     gdr_free(z);
+}
+
+void gdr_zone_shape(const struct gdr_zone *z, struct gdr_zone_shape *shape)
+{
+    if (shape == NULL)
+        return;
+    memset(shape, 0, sizeof *shape);
+    if (z == NULL)
+        return;
+    if (z->kind == ZONE_IMAGE) {
+        shape->width = z->w, shape->height = z->h;
+        shape->pixels = z->value;
+        shape->threshold = z->threshold;
+        shape->rect[0] = z->x0, shape->rect[1] = z->y0;
+        shape->rect[2] = z->x1, shape->rect[3] = z->y1;
+        shape->nlinks = z->nlinks;
+        shape->links = z->links;
+    } else {
+        shape->half_width = z->half_width;
+    }
+    shape->nsegments = z->nseg;
+    shape->segments = z->seg;
 }
 
 /* ---- the image: nearest dark pixels ------------------------------------- */
@@ -370,6 +398,86 @@ static enum gdr_status zone_group(struct gdr_zone *z, const char *name, struct g
 
 /* ---- the image: the ridge ---------------------------------------------- */
 
+static enum gdr_status zone_add_link(struct gdr_zone *z, long *cap, long a, long b)
+{
+    if (z->nlinks == *cap) {
+        long ncap = *cap ? 2 * *cap : 1024;
+        double *grown = gdr_realloc(z->links, (size_t)ncap * 4 * sizeof *grown);
+        if (!grown)
+            return GDR_ERR_NOMEM;
+        z->links = grown, *cap = ncap;
+    }
+    double *l = z->links + 4 * z->nlinks++;
+    l[0] = z->seg[4 * a], l[1] = z->seg[4 * a + 1];
+    l[2] = z->seg[4 * b], l[3] = z->seg[4 * b + 1];
+    return GDR_OK;
+}
+
+/*
+ * For pictures only (gdr_zone_shape; the strategy never sees them): the
+ * ridge points, at most one a pixel and in row-major order (where[k] is the
+ * pixel of point k), joined to those of the 8 adjacent pixels, so that the
+ * centre line reads as a line at any zoom.  A diagonal is left out where
+ * the two points are already joined through an orthogonal neighbour.  Two
+ * rows of w indices suffice: the row of the points being joined, and the row
+ * above it.
+ */
+static enum gdr_status zone_link(struct gdr_zone *z, const int32_t *where, const char *name,
+                                 struct gdr_error *err)
+{
+    long w = z->w, n = z->nseg, cap = 0;
+    int32_t *prev = gdr_malloc_array((size_t)w, sizeof *prev);
+    int32_t *cur = gdr_malloc_array((size_t)w, sizeof *cur);
+    enum gdr_status st = GDR_OK;
+    if (!prev || !cur) {
+        st = GDR_ERR_NOMEM;
+        goto done;
+    }
+    for (long i = 0; i < w; i++)
+        prev[i] = cur[i] = -1;
+    long ps = 0, pe = 0, prow = -2; /* prev holds the points [ps, pe) of row prow */
+    for (long k = 0; k < n && st == GDR_OK;) {
+        long j = where[k] / w, e = k;
+        while (e < n && where[e] / w == j)
+            e++;
+        if (prow != j - 1) { /* the row above has no point */
+            for (long m = ps; m < pe; m++)
+                prev[where[m] % w] = -1;
+            ps = pe = k;
+        }
+        for (long m = k; m < e; m++)
+            cur[where[m] % w] = (int32_t)m;
+        for (long m = k; m < e && st == GDR_OK; m++) {
+            long i = where[m] % w;
+            long west = i > 0 ? cur[i - 1] : -1, east = i + 1 < w ? cur[i + 1] : -1;
+            long north = prev[i], nw = i > 0 ? prev[i - 1] : -1;
+            long ne = i + 1 < w ? prev[i + 1] : -1;
+            if (west >= 0)
+                st = zone_add_link(z, &cap, west, m);
+            if (st == GDR_OK && north >= 0)
+                st = zone_add_link(z, &cap, north, m);
+            if (st == GDR_OK && nw >= 0 && west < 0 && north < 0)
+                st = zone_add_link(z, &cap, nw, m);
+            if (st == GDR_OK && ne >= 0 && east < 0 && north < 0)
+                st = zone_add_link(z, &cap, ne, m);
+        }
+        for (long m = ps; m < pe; m++)
+            prev[where[m] % w] = -1;
+        for (long m = k; m < e; m++) {
+            long i = where[m] % w;
+            prev[i] = cur[i], cur[i] = -1;
+        }
+        ps = k, pe = e, prow = j;
+        k = e;
+    }
+done:
+    gdr_free(prev);
+    gdr_free(cur);
+    if (st != GDR_OK)
+        return io_fail(err, GDR_ERR_NOMEM, "out of memory reading %s", name);
+    return GDR_OK;
+}
+
 /*
  * The centre line of an image's dark band is its ridge of darkest values.
  * It is found to a fraction of a pixel, as points: the image is smoothed by
@@ -391,6 +499,7 @@ static enum gdr_status zone_ridge(struct gdr_zone *z, double threshold, const ch
      * the (clamped) rows j - 2 .. j + 2, and the smoothed rows j - 1 .. j + 1 */
     uint32_t *tmp = gdr_malloc_array((size_t)(5 * w), sizeof *tmp);
     uint32_t *sm = gdr_malloc_array((size_t)(3 * w), sizeof *sm);
+    int32_t *where = NULL; /* the pixel of each point, for zone_link */
     enum gdr_status st = GDR_OK;
     if (!tmp || !sm) {
         st = io_fail(err, GDR_ERR_NOMEM, "out of memory reading %s", name);
@@ -458,21 +567,30 @@ static enum gdr_status zone_ridge(struct gdr_zone *z, double threshold, const ch
             if (z->nseg == cap) {
                 long ncap = cap ? 2 * cap : 1024;
                 double *grown = gdr_realloc(z->seg, (size_t)ncap * 4 * sizeof *grown);
-                if (!grown) {
+                if (grown)
+                    z->seg = grown;
+                int32_t *grown_where = gdr_realloc(where, (size_t)ncap * sizeof *where);
+                if (grown_where)
+                    where = grown_where;
+                if (!grown || !grown_where) {
                     st = io_fail(err, GDR_ERR_NOMEM, "out of memory reading %s", name);
                     goto done;
                 }
-                z->seg = grown, cap = ncap;
+                cap = ncap;
             }
+            where[z->nseg] = (int32_t)(j * w + i);
             double *s = z->seg + 4 * z->nseg++;
             s[0] = s[2] = z->x0 + ((double)i + 0.5 + ox) * hx;
             s[1] = s[3] = z->y1 - ((double)j + 0.5 + oy) * hy;
         }
     }
     st = zone_group(z, name, err);
+    if (st == GDR_OK)
+        st = zone_link(z, where, name, err);
 done:
     gdr_free(tmp);
     gdr_free(sm);
+    gdr_free(where);
     return st;
 }
 
@@ -897,6 +1015,7 @@ static enum gdr_status zone_parse(const char *spec, struct gdr_zone *z,
                             "for the image's pixels");
         goto done;
     }
+    z->threshold = threshold * (double)z->maxval;
     st = zone_transform(z, threshold * (double)z->maxval, name, err);
     if (st == GDR_OK)
         st = zone_ridge(z, threshold * (double)z->maxval, name, err);

@@ -69,7 +69,19 @@ static void test_line_distance(void)
     CHECK(near(gdr_zone_distance(z, 10, 11), 0.75));    /* the one-point "disc" */
     CHECK(near(zone_score(z, 1, 0.125), 0.5));
     CHECK(near(zone_score(z, 2, 1), 0));
+    /* what a picture gets: the polylines' segments and half-width */
+    struct gdr_zone_shape sh;
+    gdr_zone_shape(z, &sh);
+    CHECK(sh.width == 0 && sh.height == 0 && sh.pixels == NULL && sh.nlinks == 0);
+    CHECK(sh.half_width == 0.25);
+    CHECK_EQ_INT(sh.nsegments, 3); /* two of the L, the one-point polyline */
+    if (sh.nsegments == 3) {
+        static const double want[12] = {0, 0, 2, 0, 2, 0, 2, 2, 10, 10, 10, 10};
+        CHECK(memcmp(sh.segments, want, sizeof want) == 0);
+    }
     gdr_zone_free(z);
+    gdr_zone_shape(NULL, &sh);
+    CHECK(sh.nsegments == 0 && sh.segments == NULL && sh.half_width == 0);
 }
 
 static void test_errors(void)
@@ -184,6 +196,32 @@ static void test_image_ridge(void)
     CHECK_EQ_INT(s.triangle(s.user, &t, NULL, p), 0);
     CHECK(fabs(p[0] - 10.3) < 0.01);
     CHECK((p[0] - 10) * (p[0] - 10) + (p[1] - 4) * (p[1] - 4) <= 1);
+    /* a picture gets the image as read and the ridge: one point a row (the
+     * valley's floor), joined row to row into one chain by the links */
+    struct gdr_zone_shape sh;
+    gdr_zone_shape(z, &sh);
+    CHECK(sh.width == W && sh.height == H && sh.pixels != NULL);
+    CHECK(sh.threshold == 0.5 * 65535);
+    CHECK(sh.rect[0] == 0 && sh.rect[1] == 0 && sh.rect[2] == W && sh.rect[3] == H);
+    const unsigned char *at = pgm + n + 2 * (3 * W + 10); /* row 3, column 10 */
+    if (sh.pixels)
+        CHECK(sh.pixels[3 * W + 10] == (at[0] << 8 | at[1]));
+    CHECK_EQ_INT(sh.nsegments, H - 2); /* rows 1 .. H-2 have both neighbours */
+    CHECK_EQ_INT(sh.nlinks, sh.nsegments - 1);
+    for (long k = 0; k < sh.nsegments; k++) {
+        const double *q = sh.segments + 4 * k;
+        CHECK(q[0] == q[2] && q[1] == q[3] && fabs(q[0] - 10.3) < 0.05);
+    }
+    for (long k = 0; k < sh.nlinks; k++) {
+        const double *l = sh.links + 4 * k;
+        int ends = 0;
+        for (long m = 0; m < sh.nsegments; m++) {
+            const double *q = sh.segments + 4 * m;
+            ends += (q[0] == l[0] && q[1] == l[1]) + (q[0] == l[2] && q[1] == l[3]);
+        }
+        CHECK_EQ_INT(ends, 2);                 /* both ends are ridge points */
+        CHECK(near(fabs(l[3] - l[1]), 1));     /* of adjacent rows */
+    }
     gdr_zone_free(z);
 }
 
