@@ -593,6 +593,7 @@ struct gdr_png_options {
     double view[4];
     const char *caption;        /* drawn under the mesh, or NULL */
     double angle_bound;         /* -q angle marked on the colour bar; 0: none */
+    const struct gdr_zone_shape *zone; /* -Mz's zone, drawn over the fills; NULL: none */
 };
 void gdr_png_options_init(struct gdr_png_options *po);
 enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,

@@ -139,6 +139,7 @@ struct wanted {
     const char *output;     /* --output=BASE */
     const char *stats;      /* --stats=FILE, "-" for standard output */
     const char *zone;       /* --zone=SPEC */
+    int zone_overlay_off;   /* --zone-overlay=off */
 };
 
 /* Parse the value list of --NAME=LIST; calls `item` for each element that
@@ -401,7 +402,7 @@ static void png_caption(char *buf, size_t size, const char *generated,
  * manual and the README list exactly these. */
 enum {
     LO_STATS, LO_MAX_TRIANGLES, LO_LENS, LO_REGION, LO_STRATEGY, LO_ZONE, LO_VTK, LO_MSH, LO_PNG,
-    LO_VIEW, LO_COLOUR, LO_OUTPUT, LO_HELP, LO_VERSION
+    LO_VIEW, LO_COLOUR, LO_ZONE_OVERLAY, LO_OUTPUT, LO_HELP, LO_VERSION
 };
 
 struct long_option {
@@ -424,6 +425,7 @@ static const struct long_option long_options[] = {
     {LO_PNG, "png", 1, "[=WxH]", "also draw the mesh into a PNG image; - stdout"},
     {LO_VIEW, "view", 2, "=x0,y0,x1,y1", "the window --png draws"},
     {LO_COLOUR, "colour", 2, "=FILL", "--png fills by quality (default) or region; also --color"},
+    {LO_ZONE_OVERLAY, "zone-overlay", 2, "=on|off", "--png of -Mz shows the zone: band, centre line (default on)"},
     {LO_OUTPUT, "output", 2, "=BASE", "output files are BASE.node, BASE.ele, ..."},
     {LO_HELP, "help", 0, "", "print this help and exit (as -h)"},
     {LO_VERSION, "version", 0, "", "print the version and exit"},
@@ -534,6 +536,13 @@ static int long_option_apply(const char *a, struct gdr_options *opts, struct wan
             return GDR_ERR_USAGE;
         }
         w->png_opts.colour_by_region = strcmp(value, "region") == 0;
+        break;
+    case LO_ZONE_OVERLAY:
+        if (strcmp(value, "on") != 0 && strcmp(value, "off") != 0) {
+            fprintf(stderr, "gdr: --zone-overlay takes on or off, not '%s'\n", value);
+            return GDR_ERR_USAGE;
+        }
+        w->zone_overlay_off = strcmp(value, "off") == 0;
         break;
     case LO_OUTPUT:
         w->output = value;
@@ -689,6 +698,13 @@ int main(int argc, char **argv)
         png_caption(caption, sizeof caption, generated, &mesh);
     w.png_opts.caption = caption;
     w.png_opts.angle_bound = opts.quality ? opts.min_angle : 0;
+    /* an -Mz run's image shows the zone it followed (not a zone that a run
+     * with another strategy was given and ignored) */
+    struct gdr_zone_shape zone_shape;
+    if (w.png && zone && opts.strategy == 'z' && !w.zone_overlay_off) {
+        gdr_zone_shape(zone, &zone_shape);
+        w.png_opts.zone = &zone_shape;
+    }
     int vtk_xml = w.vtk == GDR_VTK_XML_BINARY || w.vtk == GDR_VTK_XML_ASCII;
     struct output outputs[] = {
         {!opts.no_node_output, "node", 0, NULL, gdr_write_node},

@@ -19,6 +19,15 @@
  * under the mesh.  Line widths and text scale with the image (1 unit =
  * min(W/1600, H/1200)) and with the density of the mesh on screen.
  *
+ * The zone (po->zone, the boundary zone an -Mz run followed) is drawn over
+ * the fills and under the edges, in world coordinates like the mesh: its
+ * band (the dark pixels of an image, the points within the half-width of
+ * polylines) tinted 40% towards magenta, inside the holes and outside the
+ * domain too, and its centre line (the polylines, or the image's ridge
+ * points joined between adjacent pixels) opaque red, a little bolder than
+ * the boundary.  Edges that run along the line show as a dark core in it.
+ * Without a zone not a pixel changes.
+ *
  * Layout.  Margins of 36 units; the mesh, the legend beside it and the
  * caption below are centred as one group, and the plot box is the world
  * window at one scale for x and y, so shapes are never distorted.
@@ -40,11 +49,11 @@
  * rectangles, joins and dots are discs, and the built-in font is a 5 x 9
  * bitmap (our own glyphs) whose lit cells are joined by strokes, so text
  * comes out smooth at any size instead of blocky.  The scene is rendered by
- * OSMesa (legacy GL 1.x vertex arrays, no depth buffer, no blending, no
- * dithering) at S = 2..4 times the size in each direction and box-filtered
- * down here, with integer rounding: the anti-aliasing is ours and the
- * output is byte-for-byte the same on every run.  libpng writes it with a
- * fixed zlib level and no tIME chunk.
+ * OSMesa (legacy GL 1.x vertex arrays, no depth buffer, no dithering, no
+ * blending but the zone's tint) at S = 2..4 times the size in each
+ * direction and box-filtered down here, with integer rounding: the
+ * anti-aliasing is ours and the output is byte-for-byte the same on every
+ * run.  libpng writes it with a fixed zlib level and no tIME chunk.
  *
  * OSMesa is loaded only to draw: it pulls in libLLVM, which linked into
  * gdr cost every run ~50 MB and tens of milliseconds before main, even
@@ -77,6 +86,7 @@
 #define _POSIX_C_SOURCE 200809L
 #endif
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -133,6 +143,8 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
     X(void, glLoadIdentity, (void))                                                  \
     X(void, glOrtho, (GLdouble, GLdouble, GLdouble, GLdouble, GLdouble, GLdouble))   \
     X(void, glDisable, (GLenum))                                                     \
+    X(void, glColorMask, (GLboolean, GLboolean, GLboolean, GLboolean))               \
+    X(void, glBlendFunc, (GLenum, GLenum))                                           \
     X(void, glEnable, (GLenum))                                                      \
     X(void, glShadeModel, (GLenum))                                                  \
     X(void, glEnableClientState, (GLenum))                                           \
@@ -214,6 +226,10 @@ static const struct render_rgb render_edge = {58, 58, 58};
 static const struct render_rgb render_black = {0, 0, 0};
 static const struct render_rgb render_ink = {34, 34, 34};
 static const struct render_rgb render_grey = {150, 150, 150};
+/* The zone (-Mz): a tint for its band, a colour for its centre line; on the
+ * viridis and pastel fills, the edges and white, neither occurs. */
+static const struct render_rgb render_zone_tint = {255, 0, 170};
+static const struct render_rgb render_zone_colour = {230, 20, 20};
 
 static unsigned char render_mix(unsigned char a, unsigned char b, double t)
 {
@@ -249,6 +265,7 @@ struct render_batch {
     float xy[2 * RENDER_BATCH];
     unsigned char rgba[4 * RENDER_BATCH];
     int n;
+    unsigned char alpha;            /* of every vertex: 255 but for the zone's marks */
 };
 
 static void render_flush(struct render_batch *b)
@@ -268,7 +285,7 @@ static void render_vertex(struct render_batch *b, double x, double y, struct ren
     b->rgba[4 * b->n] = c.r;
     b->rgba[4 * b->n + 1] = c.g;
     b->rgba[4 * b->n + 2] = c.b;
-    b->rgba[4 * b->n + 3] = 255;
+    b->rgba[4 * b->n + 3] = b->alpha;
     b->n++;
 }
 
@@ -693,6 +710,8 @@ struct render_scene {
     double legend_x, legend_y;      /* top left of the legend */
     double legend_w, legend_h, bar_h;
     int legend, caption;
+    const struct gdr_zone_shape *zone; /* drawn over the fills, or NULL */
+    double zone_w;                  /* the width of its centre line in pixels */
 };
 
 static void render_map(const struct render_scene *sc, const double *w, double *px)
@@ -907,18 +926,19 @@ static enum gdr_status render_prepare(struct render_scene *sc, struct gdr_error 
         sc->edge_w = fmin(fmax(0.03 * med, 0.3), 1.1 * ul);
         sc->edges = med >= 5;
         sc->seg_w = fmin(fmax(0.12 * med, 2 * sc->edge_w), fmax(2 * sc->edge_w, 2.6 * ul));
+        /* the zone's centre line a little bolder than the boundary, and at
+         * least 2.5 units, so that it reads over any fill */
+        sc->zone_w = fmax(1.25 * sc->seg_w, 2.5 * ul);
     }
+    sc->zone = po->zone;
     gdr_free(len);
     return GDR_OK;
 }
 
-static void render_mesh(struct render_batch *b, const struct render_scene *sc)
+static void render_fills(struct render_batch *b, const struct render_scene *sc)
 {
     const struct gdr_mesh *m = sc->m;
-    struct render_box line_box = sc->plot;
-    double grow = sc->seg_w;
 
-    /* fills */
     for (int t = 0; t < m->ntriangles; t++) {
         const int *v = render_corners(m, t);
         double p[3][2];
@@ -931,6 +951,15 @@ static void render_mesh(struct render_batch *b, const struct render_scene *sc)
             c = render_viridis_at(sc->angles[t]);
         render_tri_clipped(b, p[0], p[1], p[2], &sc->plot, c);
     }
+}
+
+/* Edges, then input segments and the boundary over them. */
+static void render_lines(struct render_batch *b, const struct render_scene *sc)
+{
+    const struct gdr_mesh *m = sc->m;
+    struct render_box line_box = sc->plot;
+    double grow = sc->seg_w;
+
     /* edges: lines are clipped to the plot grown by a line width; the
      * scissor box trims what pokes out */
     line_box.x0 -= grow, line_box.y0 -= grow, line_box.x1 += grow, line_box.y1 += grow;
@@ -967,6 +996,157 @@ static void render_mesh(struct render_batch *b, const struct render_scene *sc)
         if (q[0] == q0[0] && q[1] == q0[1])
             render_disc(b, q[0], q[1], sc->seg_w / 2, render_black);
     }
+}
+
+/* --- the zone of -Mz -------------------------------------------------------
+ *
+ * Over the fills and under the edges: the band (the points gdr_zone_distance
+ * puts in the zone) tinted, and the centre line (the polylines, or the
+ * image's ridge) opaque.  The band is marked in the alpha channel of the
+ * samples first (the colour masked off; overlapping marks are harmless),
+ * then one rectangle over the plot is blended in where the marks are, so
+ * each sample is tinted exactly once however many pieces of the band cover
+ * it; outside them the blend factors are exactly 0 and 1 and the fills come
+ * through untouched.
+ */
+
+/* Alpha of a marked sample: the tint is 1 - 153/255 = 40% over the fill. */
+#define RENDER_ZONE_MARK 153
+/* The sagitta allowed between a disc of the band and its polygon, in pixels. */
+#define RENDER_ZONE_SAG 0.05
+
+/* Disc (centre c, radius r in pixels) clipped to box, facets fine enough
+ * for its size: a piece of the band, however deep the zoom. */
+static void render_zone_disc(struct render_batch *b, const double *c, double r,
+                             const struct render_box *box)
+{
+    if (!(r > 0) || c[0] + r < box->x0 || c[0] - r > box->x1 || c[1] + r < box->y0 ||
+        c[1] - r > box->y1)
+        return;
+    double far_x = fmax(fabs(box->x0 - c[0]), fabs(box->x1 - c[0]));
+    double far_y = fmax(fabs(box->y0 - c[1]), fabs(box->y1 - c[1]));
+    if (far_x * far_x + far_y * far_y <= r * r) { /* it covers the box */
+        render_rect(b, box->x0, box->y0, box->x1, box->y1, render_black);
+        return;
+    }
+    double kf = ceil(GEOM_PI * sqrt(r / (2 * RENDER_ZONE_SAG)));
+    int k = kf < 12 ? 12 : kf > 4096 ? 4096 : (int)kf;
+    double prev[2] = {c[0] + r, c[1]};
+    for (int i = 1; i <= k; i++) {
+        double a = 2 * GEOM_PI * i / k;
+        double next[2] = {i == k ? c[0] + r : c[0] + r * cos(a), i == k ? c[1] : c[1] + r * sin(a)};
+        render_tri_clipped(b, c, prev, next, box, render_black);
+        prev[0] = next[0], prev[1] = next[1];
+    }
+}
+
+/* The band's marks (only the alpha of the vertices counts). */
+static void render_zone_band(struct render_batch *b, const struct render_scene *sc)
+{
+    const struct gdr_zone_shape *z = sc->zone;
+    const struct render_box *box = &sc->plot;
+
+    if (z->width > 0) {
+        /* the dark pixels, as runs along each row; beyond the rectangle
+         * the border pixels reach out to the window's edge */
+        double px = (z->rect[2] - z->rect[0]) / (double)z->width;
+        double py = (z->rect[3] - z->rect[1]) / (double)z->height;
+        for (long j = 0; j < z->height; j++) {
+            double top = j == 0 ? INFINITY : z->rect[3] - (double)j * py;
+            double bottom = j == z->height - 1 ? -INFINITY : z->rect[3] - (double)(j + 1) * py;
+            double Y0 = fmax(sc->Y0 - (top - sc->y0) * sc->scale, box->y0);
+            double Y1 = fmin(sc->Y0 - (bottom - sc->y0) * sc->scale, box->y1);
+            if (!(Y0 < Y1))
+                continue;
+            const uint16_t *row = z->pixels + (size_t)j * (size_t)z->width;
+            for (long i = 0; i < z->width;) {
+                if (!(row[i] < z->threshold)) {
+                    i++;
+                    continue;
+                }
+                long i0 = i;
+                while (i < z->width && row[i] < z->threshold)
+                    i++;
+                double left = i0 == 0 ? -INFINITY : z->rect[0] + (double)i0 * px;
+                double right = i == z->width ? INFINITY : z->rect[0] + (double)i * px;
+                double X0 = fmax(sc->X0 + (left - sc->x0) * sc->scale, box->x0);
+                double X1 = fmin(sc->X0 + (right - sc->x0) * sc->scale, box->x1);
+                if (X0 < X1)
+                    render_rect(b, X0, Y0, X1, Y1, render_black);
+            }
+        }
+        return;
+    }
+    /* polylines: a capsule around each segment (a disc at every vertex) */
+    double r = z->half_width * sc->scale;
+    for (long k = 0; k < z->nsegments; k++) {
+        const double *s = z->segments + 4 * k;
+        double p[2], q[2];
+        render_map(sc, s, p);
+        render_map(sc, s + 2, q);
+        if (fmax(p[0], q[0]) + r < box->x0 || fmin(p[0], q[0]) - r > box->x1 ||
+            fmax(p[1], q[1]) + r < box->y0 || fmin(p[1], q[1]) - r > box->y1)
+            continue;
+        double dx = q[0] - p[0], dy = q[1] - p[1], len = hypot(dx, dy);
+        if (len > 0) {
+            double nx = -dy / len * r, ny = dx / len * r;
+            double a[2] = {p[0] + nx, p[1] + ny}, c[2] = {q[0] + nx, q[1] + ny};
+            double d[2] = {q[0] - nx, q[1] - ny}, e[2] = {p[0] - nx, p[1] - ny};
+            render_tri_clipped(b, a, c, d, box, render_black);
+            render_tri_clipped(b, a, d, e, box, render_black);
+        }
+        render_zone_disc(b, p, r, box);
+        /* the end too, unless the next segment starts there */
+        if (len > 0 && (k + 1 == z->nsegments || s[4] != s[2] || s[5] != s[3]))
+            render_zone_disc(b, q, r, box);
+    }
+}
+
+/* The centre line: segments with round ends, points (an image's ridge) as
+ * dots, and the links between them. */
+static void render_zone_line(struct render_batch *b, const struct render_scene *sc)
+{
+    const struct gdr_zone_shape *z = sc->zone;
+    double w = sc->zone_w;
+    struct render_box box = sc->plot;
+    box.x0 -= w, box.y0 -= w, box.x1 += w, box.y1 += w;
+    for (long k = 0; k < z->nsegments + z->nlinks; k++) {
+        const double *s = k < z->nsegments ? z->segments + 4 * k
+                                           : z->links + 4 * (k - z->nsegments);
+        double p[2], q[2], p0[2], q0[2];
+        render_map(sc, s, p);
+        render_map(sc, s + 2, q);
+        memcpy(p0, p, sizeof p);
+        memcpy(q0, q, sizeof q);
+        if (!render_clip_line(p, q, &box))
+            continue;
+        render_line(b, p, q, w, 0, render_zone_colour);
+        if (p[0] == p0[0] && p[1] == p0[1])
+            render_disc(b, p[0], p[1], w / 2, render_zone_colour);
+        if (q[0] == q0[0] && q[1] == q0[1] && (q[0] != p[0] || q[1] != p[1]))
+            render_disc(b, q[0], q[1], w / 2, render_zone_colour);
+    }
+}
+
+static void render_zone(struct render_batch *b, const struct render_scene *sc)
+{
+    const struct render_gl *gl = b->gl;
+    const struct render_box *p = &sc->plot;
+
+    render_flush(b); /* the fills */
+    gl->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+    b->alpha = RENDER_ZONE_MARK;
+    render_zone_band(b, sc);
+    render_flush(b);
+    b->alpha = 255;
+    gl->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    /* result = tint (1 - dst alpha) + fill (dst alpha) */
+    gl->glEnable(GL_BLEND);
+    gl->glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_DST_ALPHA);
+    render_rect(b, p->x0, p->y0, p->x1, p->y1, render_zone_tint);
+    render_flush(b);
+    gl->glDisable(GL_BLEND);
+    render_zone_line(b, sc);
 }
 
 static void render_legend(struct render_batch *b, const struct render_scene *sc)
@@ -1220,6 +1400,7 @@ static enum gdr_status render_draw(const struct render_scene *sc, unsigned char 
     }
     b->gl = &gl;
     b->n = 0;
+    b->alpha = 255;
     ctx = gl.OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, NULL);
     if (ctx == NULL) {
         gdr_free(b);
@@ -1270,7 +1451,10 @@ static enum gdr_status render_draw(const struct render_scene *sc, unsigned char 
         }
         gl.glScissor(sx0, H * S - sy1, sx1 - sx0, sy1 - sy0);
     }
-    render_mesh(b, sc);
+    render_fills(b, sc);
+    if (sc->zone != NULL)
+        render_zone(b, sc);
+    render_lines(b, sc);
     render_flush(b);
     gl.glDisable(GL_SCISSOR_TEST);
 
@@ -1316,6 +1500,34 @@ done:
     return st;
 }
 
+/* A zone the drawing can trust: sizes, pointers and finite coordinates. */
+static int render_zone_valid(const struct gdr_zone_shape *z)
+{
+    if (z->width < 0 || z->height < 0 || z->nsegments < 0 || z->nlinks < 0 ||
+        z->nsegments > LONG_MAX / 4 || z->nlinks > LONG_MAX / 4 ||
+        (z->nsegments > 0 && z->segments == NULL) || (z->nlinks > 0 && z->links == NULL))
+        return 0;
+    if (z->width > 0 || z->height > 0) {
+        if (z->width == 0 || z->height == 0 || z->pixels == NULL ||
+            z->width > INT32_MAX / z->height || !isfinite(z->threshold))
+            return 0;
+        for (int k = 0; k < 4; k++)
+            if (!isfinite(z->rect[k]))
+                return 0;
+        if (!(z->rect[0] < z->rect[2] && z->rect[1] < z->rect[3]))
+            return 0;
+    } else if (!(z->half_width >= 0) || !isfinite(z->half_width)) {
+        return 0;
+    }
+    for (long k = 0; k < 4 * z->nsegments; k++)
+        if (!isfinite(z->segments[k]))
+            return 0;
+    for (long k = 0; k < 4 * z->nlinks; k++)
+        if (!isfinite(z->links[k]))
+            return 0;
+    return 1;
+}
+
 enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
                               const struct gdr_png_options *po, struct gdr_error *err)
 {
@@ -1358,6 +1570,9 @@ enum gdr_status gdr_write_png(const char *base, const struct gdr_mesh *m,
         if (m->segments[i] < 0 || m->segments[i] >= m->npoints)
             return io_fail(err, GDR_ERR_INTERNAL,
                            "cannot write %s.png: a segment refers to a missing vertex", base);
+    if (po->zone != NULL && !render_zone_valid(po->zone))
+        return io_fail(err, GDR_ERR_INTERNAL, "cannot write %s.png: the zone is inconsistent",
+                       base);
 
     memset(&sc, 0, sizeof sc);
     sc.m = m;
