@@ -496,10 +496,11 @@ def test_zone_image_overlay_under_a_view(tmp_path):
     d = dark_distance(img, maxval, wx, wy)
     a, b = A[inplot], B[inplot]
     changed = (a != b).any(axis=-1)
-    # every changed pixel lies in the zone, or within the line's half-width
-    # (3.3 pixels at most here) and a pixel of anti-aliasing of it
+    # every changed pixel lies in the zone, but for a pixel of anti-aliasing
+    # at its rim (the ridge, and the centre line drawn on it, run well inside
+    # the dark pixels here: measured 0.28 screen pixels out at most)
     assert changed.any()
-    assert (d[changed] <= 4.5 / px).all(), d[changed].max() * px
+    assert (d[changed] <= 2 / px).all(), d[changed].max() * px
     # well inside the dark pixels, the old pixel tinted, or the centre line
     deep = d == 0
     u = (wx - zf.RECT[0]) / zf.PIXEL
