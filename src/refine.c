@@ -563,6 +563,16 @@ static int off_input_segment(const struct refine *R, int seg, const double *p)
     return fabs(pred_orient2d(a, b, p)) > 1e-12 * geom_dist2(a, b);
 }
 
+/* The caller's number of input segment seg's first vertex, or -1 (not an
+ * input segment: a point set's hull). */
+static int input_segment_first(const struct refine *R, int seg)
+{
+    const struct gdr_input *in = R->r->in;
+    if (!R->r->opts->poly || seg < 0 || seg >= in->nsegments)
+        return -1;
+    return in->segments[2 * (size_t)seg];
+}
+
 enum { SPLIT_DONE = 0, SPLIT_SKIPPED = 1, SPLIT_NOMEM = -1 };
 
 static int split_subsegment(struct refine *R, int a, int b)
@@ -591,6 +601,16 @@ static int split_subsegment(struct refine *R, int a, int b)
      * right-ish angle when those take shells too */
     int shell = ca == CLASS_SMALL || cb == CLASS_SMALL ? CLASS_SMALL : R->shell_class;
     int sha = ca == shell, shb = cb == shell;
+    /* Above the proof, a subsegment with such a corner at both ends goes on
+     * the shells of its input segment's first end, as Triangle's meshes do
+     * (within it: at its midpoint, where the shells of both ends meet) */
+    if (sha && shb && R->shell_class == CLASS_RIGHT) {
+        int first = input_segment_first(R, m->tseg[sl]);
+        if (first >= 0 && m->orig[a] == first)
+            shb = 0;
+        else if (first >= 0 && m->orig[b] == first)
+            sha = 0;
+    }
     if (sha || shb) {
         /* concentric shells round the apex: a power of two near |s|/2 */
         int from_a = sha;
@@ -1136,15 +1156,11 @@ static void refine_free(struct refine *R)
  * no angle bound) every point of the diametral circle does, as the paper
  * says, except that a vertex on a feature apart from the subsegment only
  * occupies it (encroach.h); --lens shrinks the circle to the 120-degree
- * lens.  Above the proof the rule is Triangle's lens, the points that see
- * the subsegment at more than 180 - 2 theta, for every vertex and every
- * candidate alike: a point outside it leaves a corner triangle with
- * angles of at least theta at the subsegment's ends.  With the circle kept
- * for free vertices and candidates there, refinement split every segment
- * near an obtuse corner that Triangle leaves whole (differential seeds
- * 510000-510039 at q30/q33: 7.5% of runs above 1.3x Triangle's count with
- * circles, 3.6% with lenses; tools/BENCHMARKS.md, "Lenses above the
- * proof").  -D keeps every circle empty.
+ * lens.  Above the proof it is Triangle's lens, the points that see the
+ * subsegment at more than 180 - 2 theta, for every vertex and candidate
+ * alike: the circle split every segment near an obtuse corner that
+ * Triangle leaves whole (tools/BENCHMARKS.md, "Lenses above the proof").
+ * -D keeps every circle empty.
  */
 static void encroachment_rule(struct refine *R)
 {
@@ -1160,14 +1176,11 @@ static void encroachment_rule(struct refine *R)
 
 /*
  * Which corners split their subsegments on concentric shells (a power of
- * two from the corner) rather than at midpoints.  Within the proof, those
- * of input angles below 60 degrees (the paper's Type-C midpoints serve 60
- * to 90).  Above it, with -p, those below 90 degrees too: a piece of
- * length 2^k from each corner matches the arms of the corner triangle, as
- * Triangle does; midpoints leave them in the ratio of the input's arms
- * (differential seeds 510000-510039 at q30/q33: 3.6% of runs above 1.3x
- * Triangle's count with midpoints, 3.0% with shells; the corpus's
- * geometric means at q25-q33 fall by 0.2-0.9%).
+ * two from the corner) rather than at midpoints.  Within the proof, input
+ * angles below 60 degrees (Type-C midpoints serve 60 to 90).  Above it,
+ * with -p, below 90 too: equal arms at the corner, where midpoints keep
+ * the ratio of the input's (tools/BENCHMARKS.md, "Shells at corners below
+ * 90 degrees above the proof").
  */
 static void shell_rule(struct refine *R)
 {
@@ -1433,7 +1446,11 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
     }
     double lmin = shortest_edge2(R.m), amin = smallest_area_bound(P);
     set_guard(&R, amin);
-    strategy_view_init(&R.view, R.m, r->exponent, view_bad, &R, R.tiny2, R.enc_cos2);
+    /* -Mg (and plug-ins) judge encroachment by the circle, or --lens's lens,
+     * even above the proof where the core uses Triangle's: scored against
+     * the larger region -Mg never needs more triangles than -Mo on the
+     * examples (tests/test_strategy.py); against the lens it lost two */
+    strategy_view_init(&R.view, R.m, r->exponent, view_bad, &R, R.tiny2, P->lens ? 0.25 : 0);
     if (P->max_triangles != REFINE_UNLIMITED && (P->area_bound > 0 || P->nregion_area > 0)) {
         double estimate = estimated_triangles(&R);
         if (estimate > (double)P->max_triangles) {
