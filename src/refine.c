@@ -551,7 +551,7 @@ static double matched_split(struct refine *R, int a, int b)
 static int off_input_segment(const struct refine *R, int seg, const double *p)
 {
     const struct gdr_input *in = R->r->in;
-    if (!R->r->opts->poly || seg < 0 || seg >= in->nsegments)
+    if (!R->P->poly || seg < 0 || seg >= in->nsegments)
         return 0;
     int e = R->r->exponent;
     int ia = in->segments[2 * (size_t)seg], ib = in->segments[2 * (size_t)seg + 1];
@@ -602,7 +602,7 @@ static int split_subsegment(struct refine *R, int a, int b)
         if (sha && shb)
             tau = 0.5;
         type = VT_SHELL;
-    } else if (!R->P->theory && R->P->sin2_theta > 0 && R->r->opts->poly &&
+    } else if (!R->P->theory && R->P->sin2_theta > 0 && R->P->poly &&
                (tau = matched_split(R, a, b)) > 0) {
         type = VT_B; /* ends of class CLASS_RIGHT took shells above */
     } else if (ca == CLASS_RIGHT || cb == CLASS_RIGHT) {
@@ -1078,7 +1078,7 @@ static double proof_constant(const struct refine *R)
             }
     if (cmax >= 0.5 - 1e-12)
         return 0; /* a small input angle: shells, no theorem */
-    double rho = 1 / (2 * sqrt(R->P->sin2_theta)), d1 = R->P->delta1, d2 = R->P->delta2;
+    double rho = R->P->rho, d1 = R->P->delta1, d2 = R->P->delta2;
     double s2 = sqrt(2.0);
     if (!(rho * d2 > s2 && rho * d1 * d2 > s2))
         return 0;
@@ -1108,7 +1108,7 @@ static void report_progress(const struct refine *R)
         double s2 = (k + 0.5) / NPROGRESS * o->sin2_theta;
         worst = asin(sqrt(s2)) * (180 / GEOM_PI);
     } else if (o->sin2_theta > 0) {
-        worst = o->theta * (180 / GEOM_PI); /* only area work left */
+        worst = o->theta_degrees; /* only area work left */
     }
     o->progress(o->progress_context, "refining", (long)R->m->nlive, worst);
 }
@@ -1173,7 +1173,7 @@ static void shell_rule(struct refine *R)
 {
     const struct refine_params *P = R->P;
     R->shell_class = CLASS_SMALL;
-    if (!P->theory && P->sin2_theta > 0 && R->r->opts->poly)
+    if (!P->theory && P->sin2_theta > 0 && P->poly)
         R->shell_class = CLASS_RIGHT;
 }
 
