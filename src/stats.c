@@ -67,8 +67,7 @@ static double stats_corner_angle(const double *a, const double *b,
     double ux = b[0] - a[0], uy = b[1] - a[1];
     double vx = c[0] - a[0], vy = c[1] - a[1];
     double dot = ux * vx + uy * vy;
-    double cross = fabs(ux * vy - uy * vx);
-    double degrees = dot == 0.0 ? 90.0 : atan2(cross, dot) * (180.0 / GEOM_PI);
+    double degrees = dot == 0.0 ? 90.0 : geom_angle(ux, uy, vx, vy) * (180.0 / GEOM_PI);
     const int right = GDR_ANGLE_BINS / 2 - 1; /* the "80 - 90" bin */
     int i = 0;
 
