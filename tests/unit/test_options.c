@@ -1,11 +1,13 @@
 /*
  * test_options.c - the switch parser, the conflict check and the usage text,
  * and the option checks gdr_triangulate() makes before any work (the
- * strategies -Mz/-Mg it does not have, the -d conditions of the paper).
+ * strategies -Mz/-Mg it does not have, the -d conditions of the paper), and
+ * the version the header and the library give.
  *
  * Status: every switch parses except -u (library only).
  */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "check.h"
@@ -507,6 +509,16 @@ static void test_usage_matches_parser(void)
     CHECK_EQ_INT(lines, 34); /* Triangle 1.6's 32 switches, plus -d and -M */
 }
 
+/* GDR_VERSION_NUMBER is GDR_VERSION as a number (nothing else ties the
+ * two), and the library linked is the header's. */
+static void test_version(void)
+{
+    int major = -1, minor = -1, patch = -1;
+    CHECK(sscanf(GDR_VERSION, "%d.%d.%d", &major, &minor, &patch) == 3);
+    CHECK_EQ_INT(GDR_VERSION_NUMBER, major * 10000 + minor * 100 + patch);
+    CHECK(strcmp(gdr_version(), GDR_VERSION) == 0);
+}
+
 int main(void)
 {
     RUN(test_defaults);
@@ -522,5 +534,6 @@ int main(void)
     RUN(test_unknown_and_library);
     RUN(test_conflicts);
     RUN(test_usage_matches_parser);
+    RUN(test_version);
     return check_report("options");
 }
