@@ -46,32 +46,18 @@
 #include <math.h>
 
 #define OPT_MAX 48
+/* The three values below were chosen by sweeps over whole runs
+ * (tools/BENCHMARKS.md, "-Mg's rules": "The constants' values"). */
 /* Above 20.7 degrees, a candidate other than o needs every new edge's
- * squared length >= this times the shortest edge's (about 5% longer).
- * Measured over the examples (before the rules on reach and near points):
- * no cell worse than -Mo for values from 1.03 to 1.18, but brain.poly
- * -q30 at least 3% below -Mo only from about 1.06 to 1.14; with them,
- * 1.05, 1.1, 1.15 and 1.2 all give table 0, other bounds 13 cells, and
- * brain.poly -q30 5.0% to 8.1% below -Mo (1.1: 8.1%). */
+ * squared length >= this times the shortest edge's (about 5% longer). */
 #define OPT_EDGE_MARGIN 1.1
 /* Above 20.7 degrees, how much farther from the shortest edge's midpoint
  * than o a candidate may be (the bisector points beyond o, at most 0.995 /
- * 0.95 = 1.047 times as far, stay in reach).  Re-measured with the
- * shortest-edge-first queue (refine.c), over the 437 cells above 20.7
- * degrees of the table and the other bounds, the random inputs and the
- * area runs: 1.5 (the value measured with the old queue) 12 cells worse
- * than -Mo, mean 0.9502, random 0.9842, area 0.9449, and
- * examples/pslg/rings.poly -q30 163 triangles against -Mo's 150; 1.25,
- * 1.3 and 1.4 all 12 cells and rings.poly -q30 won; 1.4: mean 0.9500,
- * random 0.9819, area 0.9453; 1.25: 0.9495, 0.9808 but area 0.9458;
- * 1.35 and 1.45: 13 cells; 1.6: rings.poly -q30 lost again. */
+ * 0.95 = 1.047 times as far, stay in reach). */
 #define OPT_REACH 1.4
 /* With the proof, a candidate other than o may be at most this much
  * farther (squared) from the nearest vertex it would join than o is (the
- * top comment).  1.3, 1.4 and 1.5 measured alike (table 0 cells worse
- * than -Mo; 483 cells at 5 to 20.5 degrees: 2, 2 and 1); 1.05 to 1.2: 3
- * or 4 cells (1.1: examples/circle.node -q15); 1.0: circle.node -q15 300
- * against -Mo's 296; 1.6 and more: circle.node -q10 lost again. */
+ * top comment). */
 #define OPT_NEAR_SLACK 1.4
 
 struct opt_best {
