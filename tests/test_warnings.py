@@ -75,3 +75,20 @@ def test_one_line_per_kind_and_v_lists_each(tmp_path):
     assert counts["segments duplicate others"] == DUP_SEGMENTS
     assert counts["input angles are below 60 degrees"] >= TEETH
     assert not any(ln.startswith("gdr: warning:") and "(-V lists each)" in ln for ln in listed)
+
+
+def test_q_keeps_the_summaries_and_drops_the_notes(tmp_path):
+    """Above the proof (-q30) the default run adds a note to the same
+    one-line summaries; -Q prints those summaries and nothing else."""
+    (tmp_path / "comb.poly").write_text(comb_poly())
+    said = {}
+    for sw in ("-pq30", "-pq30Q"):
+        proc = run_gdr([sw, "comb.poly"], tmp_path, timeout=120)
+        assert proc.returncode == 0, describe(proc)
+        meshcheck(tmp_path / "comb.1", "--poly", tmp_path / "comb.poly", "--min-angle", 30)
+        said[sw] = proc.stderr.splitlines()
+    notes = [ln for ln in said["-pq30"] if ln.startswith("gdr: note:")]
+    assert len(notes) == 1 and "proof" in notes[0], said["-pq30"]
+    assert [ln for ln in said["-pq30"] if ln not in notes] == said["-pq30Q"]
+    assert len(said["-pq30Q"]) == 4, said["-pq30Q"]
+    assert all(ln.startswith("gdr: warning:") for ln in said["-pq30Q"]), said["-pq30Q"]
