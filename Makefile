@@ -66,9 +66,21 @@ CONFIG_STAMP = $(BUILD)/config.stamp
 TOP_STAMP    = build/top.stamp
 config_stamp = $(shell mkdir -p $(dir $(1)) && \
     if [ "$$(cat $(1) 2>/dev/null)" != '$(CONFIG)' ]; then echo '$(CONFIG)' > $(1); fi)
+# Goals that build nothing leave the stamps alone: `make include-check`
+# without the WERROR the last build had must not force a full rebuild.
+NOBUILD_GOALS = include-check help clean man-lint
+ifeq ($(MAKECMDGOALS),)
+STAMP_GOALS  = all
+else
+STAMP_GOALS  = $(filter-out $(NOBUILD_GOALS),$(MAKECMDGOALS))
+endif
+ifneq ($(STAMP_GOALS),)
 $(call config_stamp,$(CONFIG_STAMP))
 ifeq ($(GDR),./gdr)
 $(call config_stamp,$(TOP_STAMP))
+endif
+endif
+ifeq ($(GDR),./gdr)
 TOP_DEP      = $(TOP_STAMP)
 endif
 
@@ -91,6 +103,10 @@ $(BUILD)/%.o: src/%.c $(HEADERS) $(CONFIG_STAMP) | $(BUILD)
 
 $(BUILD):
 	mkdir -p $(BUILD)/tests
+
+# A stamp removed after the parse wrote it (`make clean all`): write it again.
+$(CONFIG_STAMP) $(TOP_STAMP):
+	@mkdir -p $(@D) && echo '$(CONFIG)' > $@
 
 $(LIB): $(LIB_OBJ) $(TOP_DEP)
 	rm -f $@
