@@ -568,7 +568,7 @@ static int off_input_segment(const struct refine *R, int seg, const double *p)
 static int input_segment_first(const struct refine *R, int seg)
 {
     const struct gdr_input *in = R->r->in;
-    if (!R->r->opts->poly || seg < 0 || seg >= in->nsegments)
+    if (!R->P->poly || seg < 0 || seg >= in->nsegments)
         return -1;
     return in->segments[2 * (size_t)seg];
 }
@@ -601,15 +601,14 @@ static int split_subsegment(struct refine *R, int a, int b)
      * right-ish angle when those take shells too */
     int shell = ca == CLASS_SMALL || cb == CLASS_SMALL ? CLASS_SMALL : R->shell_class;
     int sha = ca == shell, shb = cb == shell;
-    /* Above the proof, a subsegment with such a corner at both ends goes on
-     * the shells of its input segment's first end, as Triangle's meshes do
-     * (within it: at its midpoint, where the shells of both ends meet) */
-    if (sha && shb && R->shell_class == CLASS_RIGHT) {
+    /* Above the proof, a subsegment with shell corners at both ends goes on
+     * the shells of its input segment's first vertex, whatever their
+     * classes, as Triangle's meshes do (within it: a small angle decides,
+     * and two of them the midpoint, where the shells of both ends meet) */
+    if (R->shell_class == CLASS_RIGHT && ca >= CLASS_RIGHT && cb >= CLASS_RIGHT) {
         int first = input_segment_first(R, m->tseg[sl]);
-        if (first >= 0 && m->orig[a] == first)
-            shb = 0;
-        else if (first >= 0 && m->orig[b] == first)
-            sha = 0;
+        if (first >= 0 && (m->orig[a] == first || m->orig[b] == first))
+            sha = m->orig[a] == first, shb = !sha;
     }
     if (sha || shb) {
         /* concentric shells round the apex: a power of two near |s|/2 */
