@@ -538,10 +538,10 @@ static double matched_split(struct refine *R, int a, int b)
 
 /*
  * Would point p, rounded onto a piece of input segment seg, lie off that
- * segment's line by more than 1e-12 of its length?  Then the mesh would no
- * longer follow the segment as a checker can tell (tools/meshcheck's band):
- * an input segment short beside its coordinates' magnitude (3.6e-6 at
- * 236).  The split is left (the triangles it keeps below the bound end the
+ * segment's line by more than 1e-12 of its length plus a rounding error of
+ * its coordinates?  Then the mesh would no longer follow the segment as a
+ * checker can tell (tools/meshcheck's band): p was rounded badly, or fell
+ * between doubles too far apart for the segment.  The split is left (the triangles it keeps below the bound end the
  * run with exit 8).  Measured against the input segment itself, not the
  * piece being split: a piece 10^-5 of its coordinates long on a segment of
  * length 1 is split as any other (a false exit 8 inside the proof).  Not a
@@ -560,7 +560,13 @@ static int off_input_segment(const struct refine *R, int seg, const double *p)
                          ldexp(in->points[2 * (size_t)ia + 1], -e)};
     const double b[2] = {ldexp(in->points[2 * (size_t)ib], -e),
                          ldexp(in->points[2 * (size_t)ib + 1], -e)};
-    return fabs(pred_orient2d(a, b, p)) > 1e-12 * geom_dist2(a, b);
+    /* off by more than 1e-12 of its length and 3 units in the last place of
+     * its ends' coordinates (tools/meshcheck admits 4): a point rounded onto
+     * a segment far shorter than its coordinates is off by an ulp or two */
+    double big = fmax(fmax(fabs(a[0]), fabs(a[1])), fmax(fabs(b[0]), fabs(b[1])));
+    double ulp = big > 0 ? ldexp(1.0, ilogb(big) - 52) : 0;
+    double L2 = geom_dist2(a, b);
+    return fabs(pred_orient2d(a, b, p)) > 1e-12 * L2 + 3 * ulp * sqrt(L2);
 }
 
 /* The caller's number of input segment seg's first vertex, or -1 (not an

@@ -946,6 +946,32 @@ def test_poly_vertices_near_a_segment(tmp_path):
     assert list(rep["counts"]) == ["constrained-delaunay"]
 
 
+def test_poly_vertices_near_a_segment_far_shorter_than_its_coordinates(tmp_path):
+    """Far from the origin the doubles round a split point an ulp or two off
+    a short segment's line, far more than 1e-12 of its length: within 4 ulp
+    of the ends' coordinates the vertex continues the segment, 50 ulp off it
+    does not."""
+    import math
+    o, s = 1.0e4, 1.0e-6                 # ulp(1e4) = 1.8e-12, |ab| = 3.2e-6
+    a, b = (o, o), (o + 3 * s, o + s)
+    e, f = (o + 1.5 * s, o - s), (o + 1.5 * s, o + 2 * s)
+    poly = write_poly(tmp_path / "far.poly", [a, e, b, f],
+                      [(0, 1), (1, 2), (2, 3), (3, 0), (0, 2)])
+    tris = [(0, 1, 4), (1, 2, 4), (2, 3, 4), (3, 0, 4)]
+    for k, ok in [(0, True), (2, True), (-2, True), (50, False)]:
+        y = o + 0.5 * s
+        for _ in range(abs(k)):
+            y = math.nextafter(y, math.inf if k > 0 else -math.inf)
+        b_ = write_mesh(tmp_path, [a, e, b, f, (o + 1.5 * s, y)], tris, "far%d" % k)
+        if ok:
+            rep = assert_valid("--poly", poly, b_)
+            if k:
+                assert rep["stats"]["segment_vertices_rounded"] == 1
+        else:
+            assert_fails("segments", "--poly", poly, b_,
+                         message="runs into the interior of triangle")
+
+
 def test_poly_constrained_delaunay(tmp_path):
     # kite: the diagonal 1-3 is not Delaunay; as a segment it is allowed
     pts = [(0, 0), (2, -1), (4, 0), (2, 1)]

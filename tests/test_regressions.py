@@ -67,6 +67,12 @@ CASES = [
     # against its own length, not its input segment's
     ("exit8_short_piece.poly", "pq20", {0}, "triangle"),
     ("exit8_short_piece.poly", "pq20.7", {0}, "triangle"),
+    # differential seed 530005 (scale): segments some 1e-17 long at 6.6e-9,
+    # where no double lies within 1e-12 of a segment's length of its line;
+    # split points were refused (exit 8) until an ulp-sized band was allowed
+    ("exit8_far_offset.poly", "pq20", {0}, "triangle"),
+    ("exit8_far_offset.poly", "pq20.7", {0}, "triangle"),
+    ("exit8_far_offset.poly", "pq30", {0}, "triangle"),
     ("hang_q20_overlap.poly", "pq20", {0, 8}, None),
     ("hang_q20_cross_overlap.poly", "pq20", {0, 8}, None),
 ]

@@ -92,14 +92,16 @@ skipped without it.
  * segments: zero-length and repeated segments are ignored (a note).  A
    vertex p "lies on" segment ab when its relative distance from the line,
    dist(p, ab) / |ab| = |orient(a, b, p)| / |ab|^2, is at most 1e-12,
-   decided exactly as |orient| * 10^12 <= |ab|^2, with 0 < (p-a).(b-a) <
+   or its distance at most 1e-12 |ab| plus 4 units in the last place of the
+   largest coordinate of a and b (decided exactly), with 0 < (p-a).(b-a) <
    |ab|^2.  Exactly-on vertices are the rule; the band admits the Steiner
    points a mesher rounds onto a segment -- split points and, at two
    crossing segments, their intersection, which is rarely representable:
    the segment is then the union of pieces a..x..b that are collinear up to
    that rounding.  (A split point is off by about 1e-16 of the coordinates'
-   size, so the band is ample unless a segment is 10^4 times shorter than
-   its coordinates.)  The number of such vertices and the worst relative
+   size, so 1e-12 alone is ample unless a segment is 10^4 times shorter than
+   its coordinates; the ulp term admits the rounding of a split point on a
+   shorter segment, which no double can place closer.)  The number of such vertices and the worst relative
    distance are a note.  The segment must be a chain of mesh edges from a
    to b through the vertices lying on it, in order: walking from a, the
    next vertex is always the nearest neighbour ahead (strictly larger
@@ -1798,10 +1800,30 @@ def min_angle_check(rep, deg, cmax, unsure, A, B, C, X, Y, tri, exempt=None):
 # PSLG checks (--poly)
 # ----------------------------------------------------------------------------
 
-# A vertex counts as lying on an input segment ab when its relative distance
-# from the line, dist / |ab| = |orient(a, b, p)| / |ab|^2, is at most 1e-12:
-# decided exactly as |orient| * 10**12 <= |ab|^2.
+# A vertex counts as lying on an input segment ab when its distance from the
+# line is at most 1e-12 |ab| + 4 ulp, ulp the unit in the last place of a's
+# and b's largest coordinate: a point rounded onto a segment is off its line
+# by a few ulp, which is more than 1e-12 of the segment's length once the
+# segment is some 10^4 times shorter than its coordinates.  Decided
+# exactly (_in_band) with dist = |orient(a, b, p)| / |ab|.
 TOL_INV = 10 ** 12
+BAND_ULPS = 4
+
+
+def _band_ulps2(*coords):
+    """(BAND_ULPS ulp * TOL_INV)^2 in the exact integer units, for a segment
+    whose ends have these coordinates (an ulp of an integer of b bits that
+    came from a double is 2^(b - 53), and at least 1)."""
+    bits = max(abs(c) for c in coords).bit_length()
+    ulp = 1 << max(0, bits - 53)
+    return (BAND_ULPS * ulp * TOL_INV) ** 2
+
+
+def _in_band(o, L2, ub2):
+    """Is |o| / sqrt(L2) <= 1e-12 sqrt(L2) + 4 ulp, that is |o| 10^12 - L2 <=
+    4 ulp 10^12 sqrt(L2) (ub2 from _band_ulps2), exactly?"""
+    d = abs(o) * TOL_INV - L2
+    return d <= 0 or d * d <= ub2 * L2
 
 
 class _Pslg:
@@ -2079,7 +2101,8 @@ class _Pslg:
             k = len(self.segs)
             u, v = self.vmap[i], self.vmap[j]
             self.segs.append((r, u, v, ax, ay, bx - ax, by - ay,
-                              (bx - ax) ** 2 + (by - ay) ** 2))
+                              (bx - ax) ** 2 + (by - ay) ** 2,
+                              _band_ulps2(ax, ay, bx, by)))
             sv = {}
             if u is not None:
                 sv[u] = 0
@@ -2095,7 +2118,7 @@ class _Pslg:
         rep, m = self.rep, self.m
         X, Y, twin = m.X, m.Y, m.twin
         rounded, worst, outside = 0, 0.0, 0
-        for k, (r, u, v, ax, ay, dx, dy, L2) in enumerate(self.segs):
+        for k, (r, u, v, ax, ay, dx, dy, L2, ub2) in enumerate(self.segs):
             if u is None or v is None:
                 rep.fail("segments", "%s: an endpoint is not a mesh vertex "
                          "(see the vertices check)" % self.seg_name(k))
@@ -2103,7 +2126,7 @@ class _Pslg:
             sv = self.segvert[k]
             cur = u
             while True:
-                path, far = self._walk(cur, v, sv, ax, ay, dx, dy, L2)
+                path, far = self._walk(cur, v, sv, ax, ay, dx, dy, L2, ub2)
                 for w, s in path:
                     self.seg_slots.add(s)
                     if twin[s] >= 0:
@@ -2147,12 +2170,12 @@ class _Pslg:
         if rounded:
             rep.notes.append("%d vert%s on input segments lie%s off the "
                              "segment's line by rounding (relative distance "
-                             "at most %.3g, accepted up to 1e-12)"
+                             "at most %.3g, accepted up to 1e-12 plus 4 ulp)"
                              % (rounded, "ex" if rounded == 1 else "ices",
                                 "s" if rounded == 1 else "", worst))
         rep.passed("segments", "%d segments" % len(self.segs))
 
-    def _walk(self, start, end, sv, ax, ay, dx, dy, L2):
+    def _walk(self, start, end, sv, ax, ay, dx, dy, L2, ub2):
         """Walk from `start` towards `end` along mesh edges, always to the
         nearest neighbour ahead that lies on the segment (exactly or within
         the rounding band): consecutive vertices on the segment must be
@@ -2174,7 +2197,7 @@ class _Pslg:
                     if pr <= pc or pr >= L2:
                         continue
                     o = dx * wy - dy * wx
-                    if o and abs(o) * TOL_INV > L2:
+                    if o and not _in_band(o, L2, ub2):
                         continue
                 if best is None or pr < best[0]:
                     best = (pr, w, s)
@@ -2207,7 +2230,7 @@ class _Pslg:
     def _next_on(self, k, after):
         """The used mesh vertex on segment k (up to rounding) nearest after
         position `after`, or its far end."""
-        r, u, v, ax, ay, dx, dy, L2 = self.segs[k]
+        r, u, v, ax, ay, dx, dy, L2, ub2 = self.segs[k]
         m = self.m
         best, bp = v, L2
         for w in m.used:
@@ -2215,7 +2238,7 @@ class _Pslg:
             pr = dx * wx + dy * wy
             if after < pr < bp:
                 o = dx * wy - dy * wx
-                if not o or abs(o) * TOL_INV <= L2:
+                if not o or _in_band(o, L2, ub2):
                     best, bp = w, pr
         return best
 
@@ -2407,7 +2430,7 @@ class _Pslg:
                 continue
             arms = []
             for k in ks:
-                r, u, v, ax, ay, dx, dy, L2 = self.segs[k]
+                r, u, v, ax, ay, dx, dy, L2, ub2 = self.segs[k]
                 pr = self.segvert[k][w]
                 if pr > 0:
                     arms.append((k, -1, -dx, -dy))
