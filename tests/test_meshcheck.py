@@ -972,6 +972,25 @@ def test_poly_vertices_near_a_segment_far_shorter_than_its_coordinates(tmp_path)
                          message="runs into the interior of triangle")
 
 
+def test_poly_input_vertex_beside_a_segment(tmp_path):
+    """An input vertex within the relative band (3e-13 off segment ab, far
+    more than an ulp) is a vertex of its own beside the segment, not on it:
+    the mesh may keep the edge a-b and the vertex beside it; a Steiner point
+    there lies on the segment: the chain runs a-p-b, and the edge a-b beside
+    it is an ordinary edge, which is not Delaunay."""
+    a, b, e, f = (0.0, 0.0), (3.0, 1.0), (1.5, -1.0), (1.5, 2.0)
+    p = (1.5, 0.5 + 3e-13)
+    tris = [(0, 1, 2), (0, 2, 4), (2, 3, 4), (3, 0, 4)]
+    with_p = write_poly(tmp_path / "input.poly", [a, e, b, f, p],
+                        [(0, 1), (1, 2), (2, 3), (3, 0), (0, 2)])
+    without = write_poly(tmp_path / "steiner.poly", [a, e, b, f],
+                         [(0, 1), (1, 2), (2, 3), (3, 0), (0, 2)])
+    mesh = write_mesh(tmp_path, [a, e, b, f, p], tris, "beside")
+    assert_valid("--poly", with_p, mesh)
+    assert_fails("constrained-delaunay", "--poly", without, mesh,
+                 message="is no segment edge and is not locally Delaunay")
+
+
 def test_poly_constrained_delaunay(tmp_path):
     # kite: the diagonal 1-3 is not Delaunay; as a segment it is allowed
     pts = [(0, 0), (2, -1), (4, 0), (2, 1)]

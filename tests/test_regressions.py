@@ -73,6 +73,13 @@ CASES = [
     ("exit8_far_offset.poly", "pq20", {0}, "triangle"),
     ("exit8_far_offset.poly", "pq20.7", {0}, "triangle"),
     ("exit8_far_offset.poly", "pq30", {0}, "triangle"),
+    # differential seed 550000 (defective): an input vertex 1.0e-12 of a
+    # segment's length beside it; meshcheck took it for a vertex on the
+    # segment, which gdr does not route through it, and called the mesh not
+    # constrained Delaunay.  (-pq20 still ends with exit 8 there: refining
+    # down to the 1e-12 gap bends the split points' chain by rounding.)
+    ("vertex_beside_segment.poly", "p", {0}, "triangle"),
+    ("vertex_beside_segment.poly", "pq30", {0}, "triangle"),
     ("hang_q20_overlap.poly", "pq20", {0, 8}, None),
     ("hang_q20_cross_overlap.poly", "pq20", {0, 8}, None),
 ]

@@ -94,7 +94,9 @@ skipped without it.
    dist(p, ab) / |ab| = |orient(a, b, p)| / |ab|^2, is at most 1e-12,
    or its distance at most 1e-12 |ab| plus 4 units in the last place of the
    largest coordinate of a and b (decided exactly), with 0 < (p-a).(b-a) <
-   |ab|^2.  Exactly-on vertices are the rule; the band admits the Steiner
+   |ab|^2; an input vertex p only within the 4 units (rounding may leave an
+   input vertex a unit or two beside a segment that runs through it, not
+   1e-12 of the segment's length).  Exactly-on vertices are the rule; the band admits the Steiner
    points a mesher rounds onto a segment -- split points and, at two
    crossing segments, their intersection, which is rarely representable:
    the segment is then the union of pieces a..x..b that are collinear up to
@@ -2045,6 +2047,7 @@ class _Pslg:
         P, m, rep = self.P, self.m, self.rep
         first, dups = {}, 0
         self.vmap = [None] * P.n
+        self.input_mesh = set()
         lonely = []
         for i, p in enumerate(zip(P.xs, P.ys)):
             if p in first:
@@ -2061,6 +2064,7 @@ class _Pslg:
                          "mesh vertex" % (i + P.base, p[0], p[1]))
                 continue
             self.vmap[i] = v
+            self.input_mesh.add(v)
             if v not in m.used:
                 lonely.append((i, v))
         if lonely and self.adjacent:
@@ -2197,7 +2201,7 @@ class _Pslg:
                     if pr <= pc or pr >= L2:
                         continue
                     o = dx * wy - dy * wx
-                    if o and not _in_band(o, L2, ub2):
+                    if o and not self._on(w, o, L2, ub2):
                         continue
                 if best is None or pr < best[0]:
                     best = (pr, w, s)
@@ -2207,6 +2211,15 @@ class _Pslg:
             path.append((c, s))
             sv[c] = pc
         return path, c
+
+    def _on(self, w, o, L2, ub2):
+        """Does mesh vertex w, orient o from the segment, lie on it?  A
+        Steiner point within the band; an input vertex only within its ulp
+        term (rounding may leave an input vertex beside a segment that runs
+        through it; one 1e-12 of the length away is another vertex)."""
+        if w in self.input_mesh:
+            return (abs(o) * TOL_INV) ** 2 <= ub2 * L2
+        return _in_band(o, L2, ub2)
 
     def _enters(self, c, end):
         """A triangle at vertex c whose interior contains the points just
@@ -2238,7 +2251,7 @@ class _Pslg:
             pr = dx * wx + dy * wy
             if after < pr < bp:
                 o = dx * wy - dy * wx
-                if not o or _in_band(o, L2, ub2):
+                if not o or self._on(w, o, L2, ub2):
                     best, bp = w, pr
         return best
 
