@@ -381,17 +381,22 @@ static void local_edge(const struct mesh *m, struct insert_scratch *s, int k, in
 static int lawson_from(struct mesh *m, int v, struct insert_scratch *s);
 
 /*
- * A boundary segment a-b whose exterior neighbour is a sliver thinner than
- * the rounding of v (three input vertices nearly on one line: the sliver's
- * far apex beside the segment's line) cannot be split at v: one of the
- * sliver's two halves would be inverted, at every nearby parameter.  v lies
- * strictly inside t0, a few rounding units off a-b: t0 alone becomes three
- * triangles, the segment becomes a-v-b (within rounding of its line), and
- * the thin triangle a-b-v joins the exterior, glued to the sliver.
+ * A segment a-b whose neighbour beyond is a sliver thinner than the
+ * rounding of v cannot be split at v: one of the sliver's two halves would
+ * be inverted, at every nearby parameter.  Such slivers come from three
+ * input vertices nearly on one line beside a boundary segment, and from
+ * the split points of one segment, rounded off its line by an ulp or two
+ * each way, where refinement goes down to a gap of some thousand ulps (a
+ * vertex 1e-12 of a segment's length beside it: the chain of pieces bends,
+ * and flat triangles fill its dents).  v lies strictly inside t0, a few
+ * rounding units off a-b: t0 alone becomes three triangles, the segment
+ * becomes a-v-b (within rounding of its line), and the thin triangle a-b-v
+ * joins the region beyond, glued to the sliver; the flips that follow
+ * remove a-b if it is not locally Delaunay.
  */
 static int split_beside(struct mesh *m, int v, int t0, int edge, struct insert_scratch *s)
 {
-    int sl = 3 * t0 + edge, seg = m->tseg[sl], outside = m->treg[slot_tri(m->tn[sl])];
+    int sl = 3 * t0 + edge, seg = m->tseg[sl], beyond = m->treg[slot_tri(m->tn[sl])];
     s->split = MESH_NONE;
     s->ncav = 1, s->nbnd = 3;
     s->cavity[0] = t0;
@@ -404,7 +409,7 @@ static int split_beside(struct mesh *m, int v, int t0, int edge, struct insert_s
     mesh_set_segment(m, 3 * t + 2, MESH_NONE);
     mesh_set_segment(m, 3 * t + 0, seg); /* b-v */
     mesh_set_segment(m, 3 * t + 1, seg); /* v-a */
-    m->treg[t] = outside;
+    m->treg[t] = beyond;
     return lawson_from(m, v, s);
 }
 
@@ -548,8 +553,7 @@ int insert_flips(struct mesh *m, int v, int t0, int split, struct insert_scratch
             for (int k = 2; k < 4; k++)
                 if (pred_orient2d(mesh_point(m, s->boundary[4 * k]),
                                   mesh_point(m, s->boundary[4 * k + 1]), p) <= 0) {
-                    if (split != MESH_NONE && o[edge] > 0 && m->treg &&
-                        m->treg[t1] == MESH_OUTSIDE)
+                    if (split != MESH_NONE && o[edge] > 0 && m->treg)
                         return split_beside(m, v, t0, edge, s);
                     return INSERT_FAILED;
                 }

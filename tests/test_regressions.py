@@ -76,10 +76,20 @@ CASES = [
     # differential seed 550000 (defective): an input vertex 1.0e-12 of a
     # segment's length beside it; meshcheck took it for a vertex on the
     # segment, which gdr does not route through it, and called the mesh not
-    # constrained Delaunay.  (-pq20 still ends with exit 8 there: refining
-    # down to the 1e-12 gap bends the split points' chain by rounding.)
+    # constrained Delaunay
     ("vertex_beside_segment.poly", "p", {0}, "triangle"),
     ("vertex_beside_segment.poly", "pq30", {0}, "triangle"),
+    # ... and refinement down to that gap bends the chain of split points by
+    # rounding; flat triangles in its dents made a split fail at every
+    # parameter (exit 8, "rounds outside the triangles on either side") until
+    # the split went beside the segment (insert.c, split_beside); seeds
+    # 540000 and 550005 alike
+    ("vertex_beside_segment.poly", "pq20", {0}, "triangle"),
+    ("vertex_beside_segment.poly", "pq20.7", {0}, "triangle"),
+    ("split_beside_sliver_540000.poly", "pq20", {0}, "triangle"),
+    ("split_beside_sliver_540000.poly", "pq20.7", {0}, "triangle"),
+    ("split_beside_sliver_550005.poly", "pq20", {0}, "triangle"),
+    ("split_beside_sliver_550005.poly", "pq20.7", {0}, "triangle"),
     ("hang_q20_overlap.poly", "pq20", {0, 8}, None),
     ("hang_q20_cross_overlap.poly", "pq20", {0, 8}, None),
 ]
