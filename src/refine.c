@@ -96,8 +96,9 @@ struct refine {
                                the diametral circle, else a lens */
     int occupy;             /* a vertex apart from a subsegment files it in
                                occupied instead of splitting it */
-    int shell_class;        /* corners of this class or smaller go on
-                               concentric shells (refine_arms.h) */
+    int shell_class;        /* corners of this class, and of smaller
+                               angles, split on concentric shells
+                               (refine_arms.h: CLASS_SMALL or CLASS_RIGHT) */
     struct encroach_set occupied;
     /* per internal vertex */
     unsigned char *vtype;
@@ -541,8 +542,8 @@ static double matched_split(struct refine *R, int a, int b)
  * segment's line by more than 1e-12 of its length plus a rounding error of
  * its coordinates?  Then the mesh would no longer follow the segment as a
  * checker can tell (tools/meshcheck's band): p was rounded badly, or fell
- * between doubles too far apart for the segment.  The split is left (the triangles it keeps below the bound end the
- * run with exit 8).  Measured against the input segment itself, not the
+ * between doubles too far apart for the segment.  The split is left (the
+ * triangles it keeps below the bound end the run with exit 8).  Measured against the input segment itself, not the
  * piece being split: a piece 10^-5 of its coordinates long on a segment of
  * length 1 is split as any other (a false exit 8 inside the proof).  Not a
  * point set's hull: it is no input segment, nothing asks the mesh to
