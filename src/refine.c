@@ -4,8 +4,9 @@
  *
  * The loop keeps two queues.  Encroached subsegments are always handled
  * first: a subsegment is encroached when an apex of a domain triangle next
- * to it lies inside its diametral circle (or, with the lens rule, sees it
- * at more than 120 degrees), or when a candidate Steiner point would.  Bad
+ * to it lies inside its diametral circle (with --lens, sees it at more
+ * than 120 degrees; above 20.7 degrees, at more than 180 - 2 theta: see
+ * encroachment_rule), or when a candidate Steiner point would.  Bad
  * triangles -- smallest angle below the bound, or area above it -- wait in
  * a bucket queue: those with the shortest shortest edge first (in steps of
  * a quarter octave), and among those the worst angle first (four steps);
@@ -537,25 +538,36 @@ static double matched_split(struct refine *R, int a, int b)
     return best;
 }
 
+/* The caller's numbers of input segment seg's ends in *ia, *ib: 1, or 0
+ * when seg is no input segment (a point set's hull). */
+static int input_segment(const struct refine *R, int seg, int *ia, int *ib)
+{
+    const struct gdr_input *in = R->r->in;
+    if (!R->P->poly || seg < 0 || seg >= in->nsegments)
+        return 0;
+    *ia = in->segments[2 * (size_t)seg], *ib = in->segments[2 * (size_t)seg + 1];
+    return 1;
+}
+
 /*
  * Would point p, rounded onto a piece of input segment seg, lie off that
  * segment's line by more than 1e-12 of its length plus a rounding error of
  * its coordinates?  Then the mesh would no longer follow the segment as a
  * checker can tell (tools/meshcheck's band): p was rounded badly, or fell
  * between doubles too far apart for the segment.  The split is left (the
- * triangles it keeps below the bound end the run with exit 8).  Measured against the input segment itself, not the
- * piece being split: a piece 10^-5 of its coordinates long on a segment of
- * length 1 is split as any other (a false exit 8 inside the proof).  Not a
- * point set's hull: it is no input segment, nothing asks the mesh to
- * follow it.
+ * triangles it keeps below the bound end the run with exit 8).  Measured
+ * against the input segment itself, not the piece being split: a piece
+ * 10^-5 of its coordinates long on a segment of length 1 is split as any
+ * other (a false exit 8 inside the proof).  Not a point set's hull: it is
+ * no input segment, nothing asks the mesh to follow it.
  */
 static int off_input_segment(const struct refine *R, int seg, const double *p)
 {
     const struct gdr_input *in = R->r->in;
-    if (!R->P->poly || seg < 0 || seg >= in->nsegments)
+    int ia, ib;
+    if (!input_segment(R, seg, &ia, &ib))
         return 0;
     int e = R->r->exponent;
-    int ia = in->segments[2 * (size_t)seg], ib = in->segments[2 * (size_t)seg + 1];
     /* the scaling by 2^-e is exact (scale.h) */
     const double a[2] = {ldexp(in->points[2 * (size_t)ia], -e),
                          ldexp(in->points[2 * (size_t)ia + 1], -e)};
@@ -568,16 +580,6 @@ static int off_input_segment(const struct refine *R, int seg, const double *p)
     double ulp = big > 0 ? ldexp(1.0, ilogb(big) - 52) : 0;
     double L2 = geom_dist2(a, b);
     return fabs(pred_orient2d(a, b, p)) > 1e-12 * L2 + 3 * ulp * sqrt(L2);
-}
-
-/* The caller's number of input segment seg's first vertex, or -1 (not an
- * input segment: a point set's hull). */
-static int input_segment_first(const struct refine *R, int seg)
-{
-    const struct gdr_input *in = R->r->in;
-    if (!R->P->poly || seg < 0 || seg >= in->nsegments)
-        return -1;
-    return in->segments[2 * (size_t)seg];
 }
 
 enum { SPLIT_DONE = 0, SPLIT_SKIPPED = 1, SPLIT_NOMEM = -1 };
@@ -613,8 +615,9 @@ static int split_subsegment(struct refine *R, int a, int b)
      * classes, as Triangle's meshes do (within it: a small angle decides,
      * and two of them the midpoint, where the shells of both ends meet) */
     if (R->shell_class == CLASS_RIGHT && ca >= CLASS_RIGHT && cb >= CLASS_RIGHT) {
-        int first = input_segment_first(R, m->tseg[sl]);
-        if (first >= 0 && (m->orig[a] == first || m->orig[b] == first))
+        int first, last;
+        if (input_segment(R, m->tseg[sl], &first, &last) &&
+            (m->orig[a] == first || m->orig[b] == first))
             sha = m->orig[a] == first, shb = !sha;
     }
     if (sha || shb) {
