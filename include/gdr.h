@@ -294,6 +294,10 @@ struct gdr_options {
                                  GDR_DEFAULT_MAX_TRIANGLES by default */
     enum gdr_region region;   /* --region: the selection region of bad
                                  triangles (GDR_REGION_EXTENDED by default) */
+    int no_coarsening;        /* --coarsen=off: keep every Steiner point
+                                 refinement made (by default, those the
+                                 finished mesh meets every bound without are
+                                 removed again) */
     int encroach_lens;        /* --lens: segments are encroached within their
                                  diametral lens (120 degrees), not circle */
     /* -u: a triangle t (corners a, b, c, counter-clockwise, and its area) is
@@ -368,8 +372,9 @@ enum gdr_stop {
 /* Counters of one run, for -V and for scripts. */
 struct gdr_stats {
     long duplicates;            /* input vertices merged into an earlier twin */
-    long steiner_points;        /* vertices gdr added */
-    /* Refinement (-q, -a): the paper's point types. */
+    long steiner_points;        /* vertices gdr added (and kept) */
+    /* Refinement (-q, -a): the paper's point types of the mesh's vertices
+     * (steiner_points = crossings + type_a + type_b + type_c + type_shell). */
     long type_a;                /* in the selection circle of a bad triangle */
     long type_b;                /* in the selection interval of a segment */
     long type_c;                /* midpoints of segments at input angles in [60, 90) */
@@ -380,12 +385,17 @@ struct gdr_stats {
     long rejected;              /* candidates that would encroach upon a segment */
     long fallbacks;             /* proposals outside their region, replaced */
     long extended_points;       /* Type-A points outside the paper's circle,
-                                   inside the extended region E(t) */
+                                   inside the extended region E(t), as
+                                   inserted (before coarsening) */
     long occupied_circles;      /* subsegments left whole while a vertex on a
                                    feature apart from them lay in their
                                    diametral circle */
     long protected_triangles;   /* skinny triangles left alone at small input angles */
     long unsplittable;          /* segments -Y/-YY or rounding kept from splitting */
+    long removed_points;        /* Steiner points removed after refinement
+                                   (--coarsen): the mesh met every bound
+                                   without them; not in steiner_points */
+    long removed_on_segments;   /*     of them, on segments */
     enum gdr_stop stopped;      /* why refinement stopped early, if it did */
     char strategy;              /* the placement strategy's letter */
     int theory;                 /* 1 if the GDR proof covers the angle bound */

@@ -211,6 +211,7 @@ static enum gdr_status refine_parameters(struct run *r, struct refine_params *P,
     P->lens = o->conforming_delaunay ? 0 : o->encroach_lens;
     P->no_steiner = o->no_steiner_boundary;
     P->poly = o->poly;
+    P->coarsen = !o->no_coarsening;
     if (o->area_limit && o->max_area > 0)
         P->area_bound = ldexp(o->max_area, -2 * r->exponent);
     if (o->area_from_input) {

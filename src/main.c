@@ -280,6 +280,8 @@ static void print_statistics(const struct gdr_input *in, const struct gdr_mesh *
             fprintf(stderr, "  Subsegments left whole with a vertex apart from them in their "
                             "circle: %ld\n", s->occupied_circles);
         fprintf(stderr, "  Fallbacks (proposals outside their region): %ld\n", s->fallbacks);
+        fprintf(stderr, "  Steiner points removed again, no bound needing them (--coarsen): "
+                        "%ld, %ld of them on segments\n", s->removed_points, s->removed_on_segments);
         fprintf(stderr, "  Skinny triangles kept at small input angles: %ld\n",
                 s->protected_triangles);
         if (s->unsplittable)
@@ -401,7 +403,7 @@ static void png_caption(char *buf, size_t size, const char *generated,
  * One table for the parser and `gdr -h`; tests/test_manual.py checks that the
  * manual and the README list exactly these. */
 enum {
-    LO_STATS, LO_MAX_TRIANGLES, LO_LENS, LO_REGION, LO_STRATEGY, LO_ZONE, LO_VTK, LO_MSH, LO_PNG,
+    LO_STATS, LO_MAX_TRIANGLES, LO_LENS, LO_REGION, LO_COARSEN, LO_STRATEGY, LO_ZONE, LO_VTK, LO_MSH, LO_PNG,
     LO_VIEW, LO_COLOUR, LO_ZONE_OVERLAY, LO_OUTPUT, LO_HELP, LO_VERSION
 };
 
@@ -418,6 +420,7 @@ static const struct long_option long_options[] = {
     {LO_MAX_TRIANGLES, "max-triangles", 2, "=N", "refuse or stop refinement past N triangles (0: no limit)"},
     {LO_LENS, "lens", 0, "", "segments are encroached within diametral lenses, not circles"},
     {LO_REGION, "region", 2, "=REGION", "selection region: extended (default) or the paper's circle"},
+    {LO_COARSEN, "coarsen", 2, "=on|off", "remove the Steiner points no bound needs after refinement (default on)"},
     {LO_STRATEGY, "strategy", 2, "=FILE[:ARG]", "placement strategy from a plug-in (as -M@FILE)"},
     {LO_ZONE, "zone", 2, "=SPEC", "boundary zone of -Mz: IMAGE.pgm@x0,y0,x1,y1 or FILE.zone"},
     {LO_VTK, "vtk", 1, "[=FORMAT]", "also write VTK: binary (default), ascii or legacy; - stdout"},
@@ -510,6 +513,13 @@ static int long_option_apply(const char *a, struct gdr_options *opts, struct wan
             return GDR_ERR_USAGE;
         }
         opts->region = strcmp(value, "circle") == 0 ? GDR_REGION_CIRCLE : GDR_REGION_EXTENDED;
+        break;
+    case LO_COARSEN:
+        if (strcmp(value, "on") != 0 && strcmp(value, "off") != 0) {
+            fprintf(stderr, "gdr: --coarsen takes on or off, not '%s'\n", value);
+            return GDR_ERR_USAGE;
+        }
+        opts->no_coarsening = strcmp(value, "off") == 0;
         break;
     case LO_VTK:
         w->vtk = GDR_VTK_XML_BINARY;

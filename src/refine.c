@@ -58,6 +58,7 @@
 #include "refine.h"
 
 #include "alloc.h"
+#include "coarsen.h"
 #include "encroach.h"
 #include "geom.h"
 #include "insert.h"
@@ -398,6 +399,17 @@ static int encroaches(const struct refine *R, const double *a, const double *b,
                       const double *x)
 {
     return geom_sees_obtuse(a, b, x, R->enc_cos2);
+}
+
+/* For coarsening (coarsen.h). */
+static double view_area_bound(const void *ctx, int reg)
+{
+    return area_bound_at(ctx, reg);
+}
+
+static int view_encroaches(const void *ctx, const double *a, const double *b, const double *x)
+{
+    return encroaches(ctx, a, b, x);
 }
 
 static int push_enc(struct refine *R, int a, int b, int forced)
@@ -1445,9 +1457,39 @@ static enum gdr_status refine_end(struct refine *R, int nomem, int capped, doubl
     return st;
 }
 
+/* After a refinement that met every bound: remove the Steiner points the
+ * mesh does not need (coarsen.h).  Only -D needs its subsegments kept
+ * unencroached (each must stay a Delaunay edge); otherwise an apex inside
+ * a merged subsegment's diametral circle is harmless in a constrained
+ * Delaunay mesh, and refusing it kept most removals inside the proof
+ * (tools/BENCHMARKS.md, "Coarsening").  0, or -1 when out of memory. */
+static int coarsen(struct refine *R, int first)
+{
+    struct coarsen_rules c = {
+        .first = first, .segments = 1, .ctx = R,
+        .bad = view_bad, .encroaches = R->P->lazy ? NULL : view_encroaches,
+        .area_bound = view_area_bound,
+        .vtype = R->vtype, .vattr = R->r->vattr, .nattr = R->r->in->nattributes,
+    };
+    long on_segments;
+    long removed = coarsen_mesh(R->m, &c, &on_segments);
+    if (removed < 0)
+        return -1;
+    struct gdr_stats *st = R->stats;
+    st->removed_points += removed;
+    st->removed_on_segments += on_segments;
+    st->type_a -= c.removed_by_type[VT_A];
+    st->type_b -= c.removed_by_type[VT_B];
+    st->type_c -= c.removed_by_type[VT_C];
+    st->type_shell -= c.removed_by_type[VT_SHELL];
+    R->steiner -= removed;
+    return 0;
+}
+
 enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
                             struct gdr_stats *stats, struct gdr_error *err)
 {
+    int first = r->mesh.nverts;
     struct refine R;
     if (refine_start(&R, r, P, stats) != 0) {
         refine_free(&R);
@@ -1475,6 +1517,9 @@ enum gdr_status refine_mesh(struct run *r, const struct refine_params *P,
     int capped = 0;
     int nomem = queue_initial_work(&R) != 0 || refine_loop(&R, &capped) != 0;
     enum gdr_status st = refine_end(&R, nomem, capped, lmin, err);
+    if (st == GDR_OK && P->coarsen && !capped && !R.guarded && stats->stopped == GDR_STOP_NONE &&
+        coarsen(&R, first) != 0)
+        st = run_fail(err, GDR_ERR_NOMEM, "out of memory");
     stats->steiner_points += R.steiner;
     r->vtype = R.vtype; /* the point types, for the output */
     R.vtype = NULL;

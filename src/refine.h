@@ -34,6 +34,8 @@ struct refine_params {
                                   it whole (not with -D: the manual's
                                   SELECTION REGIONS) */
     int no_steiner;            /* -Y: 1 none on the boundary, 2 none on any segment */
+    int coarsen;               /* remove the Steiner points the finished mesh
+                                  does not need (coarsen.h) */
     int poly;                  /* -p: the input's segments are constraints the
                                   mesh must follow (not a point set's hull) */
     /* area bounds, scaled */

@@ -327,7 +327,7 @@ def test_long_options_agree_with_usage_manual_and_readme(gdr):
     """-h, the manual's .It Fl -name items and the README's option table list
     the same long options, and each one -h lists is accepted by the parser."""
     listed = usage_long_options(gdr)
-    assert len(listed) == 15 and len(set(listed)) == len(listed), listed
+    assert len(listed) == 16 and len(set(listed)) == len(listed), listed
     man = re.findall(r"^\.It Fl -([a-z-]+)", MAN.read_text(), re.M)
     assert sorted(set(man)) == sorted(listed), (man, listed)
     table = README.read_text().split("| `--stats=FILE`")[1].split("\n\n")[0]

@@ -369,6 +369,7 @@ def test_stats_json(name, tmp_path, pool):
         assert stats["input_vertices"] == len(poly.vertices), where
         parts = (stats["crossings"] + stats["type_a"] + stats["type_b"] + stats["type_c"]
                  + stats["type_shell"])
+        assert 0 <= stats["removed_on_segments"] <= stats["removed_points"], where
         assert parts == stats["steiner_points"], (
             f"{where}: crossings+type_a+type_b+type_c+type_shell = {parts}, steiner_points = "
             f"{stats['steiner_points']} ({json.dumps({k: stats[k] for k in stats if k in ('input_vertices', 'vertices', 'duplicates', 'steiner_points', 'crossings', 'type_a', 'type_b', 'type_c', 'type_shell')})})")

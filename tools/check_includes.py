@@ -18,7 +18,7 @@ LAYERS = [
     ["alloc", "error", "geom", "predicates", "fmt", "scale", "warn", "mesh", "selection",
      "strategy_list"],
     # 1: the triangulation store's algorithms
-    ["insert", "delaunay", "cdt", "check"],
+    ["insert", "delaunay", "cdt", "check", "coarsen"],
     # 2: what every reader shares: numbers, lines, the reader frame
     ["reader", "options", "stats"],
     # 3: file formats and images
