@@ -83,35 +83,36 @@ static int star_of(const struct mesh *m, int v, struct star *s)
 static int fill_polygon(const struct mesh *m, const struct coarsen_rules *c, const int *poly,
                         int k, int reg, int domain, struct fill *f)
 {
-    int p[STAR_MAX + 1];
+    int p[2 * STAR_MAX + 2];
     memcpy(p, poly, sizeof(int) * (size_t)k);
     while (k >= 3) {
+        /* twice over, so that p[i + j] needs no wrap for i, j < k */
+        memcpy(p + k, p, sizeof(int) * (size_t)k);
         int found = -1;
         for (int i = 0; i < k && found < 0; i++) {
-            const double *pa = mesh_point(m, p[i]), *pb = mesh_point(m, p[(i + 1) % k]),
-                         *pc = mesh_point(m, p[(i + 2) % k]);
+            const double *pa = mesh_point(m, p[i]), *pb = mesh_point(m, p[i + 1]),
+                         *pc = mesh_point(m, p[i + 2]);
             if (pred_orient2d(pa, pb, pc) <= 0)
                 continue;
             int empty = 1;
-            for (int j = 0; j < k - 3 && empty; j++) {
-                int d = p[(i + 3 + j) % k];
-                empty = pred_incircle(pa, pb, pc, mesh_point(m, d)) <= 0;
-            }
+            for (int j = i + 3; j < i + k && empty; j++)
+                empty = pred_incircle(pa, pb, pc, mesh_point(m, p[j])) <= 0;
             if (empty)
                 found = i;
         }
         if (found < 0)
             return -1;
+        const int *ear = p + found;
         /* most removals fail here, so test each triangle as it is cut */
-        if (domain && c->bad(c->ctx, mesh_point(m, p[found]), mesh_point(m, p[(found + 1) % k]),
-                             mesh_point(m, p[(found + 2) % k]), reg))
+        if (domain && c->bad(c->ctx, mesh_point(m, ear[0]), mesh_point(m, ear[1]),
+                             mesh_point(m, ear[2]), reg))
             return -1;
         int q = f->n++;
         for (int e = 0; e < 3; e++)
-            f->tv[3 * q + e] = p[(found + e) % k];
+            f->tv[3 * q + e] = ear[e];
         f->reg[q] = reg;
         f->domain[q] = domain;
-        int cut = (found + 1) % k;
+        int cut = found + 1 < k ? found + 1 : 0;
         memmove(p + cut, p + cut + 1, sizeof(int) * (size_t)(k - cut - 1));
         k--;
     }
@@ -128,18 +129,22 @@ static int shortest_edge_bad(const struct mesh *m, const struct coarsen_rules *c
 {
     int e = 0;
     double best = INFINITY;
+    const double *x = mesh_point(m, p[n - 1]);
     for (int i = 0; i < n; i++) {
-        const double *x = mesh_point(m, p[i]), *y = mesh_point(m, p[(i + 1) % n]);
+        const double *y = mesh_point(m, p[i]);
         double d = (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]);
         if (d < best) {
             best = d;
-            e = i;
+            e = i;  /* the edge p[e - 1] -> p[e], cyclically */
         }
+        x = y;
     }
-    const double *pa = mesh_point(m, p[e]), *pb = mesh_point(m, p[(e + 1) % n]), *pw = NULL;
+    const double *pa = mesh_point(m, p[e > 0 ? e - 1 : n - 1]), *pb = mesh_point(m, p[e]),
+                 *pw = NULL;
     int tie = 0;
-    for (int j = 0; j < n - 2; j++) {
-        const double *px = mesh_point(m, p[(e + 2 + j) % n]);
+    for (int j = 1; j < n - 1; j++) {
+        int at = e + j < n ? e + j : e + j - n;
+        const double *px = mesh_point(m, p[at]);
         if (pred_orient2d(pa, pb, px) <= 0)
             continue;
         double ic = pw ? pred_incircle(pa, pb, pw, px) : 1;
