@@ -104,8 +104,7 @@ static int fill_polygon(const struct mesh *m, const struct coarsen_rules *c, con
             return -1;
         const int *ear = p + found;
         /* most removals fail here, so test each triangle as it is cut */
-        if (domain && c->bad(c->ctx, mesh_point(m, ear[0]), mesh_point(m, ear[1]),
-                             mesh_point(m, ear[2]), reg))
+        if (domain && c->bad(c->ctx, ear, reg))
             return -1;
         int q = f->n++;
         for (int e = 0; e < 3; e++)
@@ -139,8 +138,8 @@ static int shortest_edge_bad(const struct mesh *m, const struct coarsen_rules *c
         }
         x = y;
     }
-    const double *pa = mesh_point(m, p[e > 0 ? e - 1 : n - 1]), *pb = mesh_point(m, p[e]),
-                 *pw = NULL;
+    int tv[3] = {p[e > 0 ? e - 1 : n - 1], p[e], -1};
+    const double *pa = mesh_point(m, tv[0]), *pb = mesh_point(m, tv[1]), *pw = NULL;
     int tie = 0;
     for (int j = 1; j < n - 1; j++) {
         int at = e + j < n ? e + j : e + j - n;
@@ -150,12 +149,13 @@ static int shortest_edge_bad(const struct mesh *m, const struct coarsen_rules *c
         double ic = pw ? pred_incircle(pa, pb, pw, px) : 1;
         if (ic > 0) {
             pw = px;
+            tv[2] = p[at];
             tie = 0;
         } else if (ic == 0) {
             tie = 1;
         }
     }
-    return pw && !tie && c->bad(c->ctx, pa, pb, pw, reg);
+    return pw && !tie && c->bad(c->ctx, tv, reg);
 }
 
 /* Is the polygon p[0..n-1] of region reg, filled, sure to hold a triangle

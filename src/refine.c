@@ -1009,6 +1009,19 @@ static int excused(const struct refine *R, int t)
     return 0;
 }
 
+/* For coarsening (coarsen.h): would the triangle of corners tv, region
+ * reg, be bad?  Refinement's own test, with no small-angle excuse: the
+ * excuse is for triangles the input forces, and a removal would make them
+ * where refinement had good ones (measured: smallest angles down to 0.6
+ * degrees on the shorelines, tools/BENCHMARKS.md, "Coarsening"). */
+static int coarsen_bad(const void *ctx, const int *tv, int reg)
+{
+    const struct refine *R = ctx;
+    const struct mesh *m = R->m;
+    return badness_pts(R, mesh_point(m, tv[0]), mesh_point(m, tv[1]), mesh_point(m, tv[2]), reg,
+                       NULL) != 0;
+}
+
 /* After the loop, with nothing stopping it: count the triangles that miss
  * the bounds with no small input angle to excuse them, and say where the
  * first is and why (exit 8 then, not 0). */
@@ -1467,7 +1480,7 @@ static int coarsen(struct refine *R, int first)
 {
     struct coarsen_rules c = {
         .first = first, .segments = 1, .ctx = R,
-        .bad = view_bad, .encroaches = R->P->lazy ? NULL : view_encroaches,
+        .bad = coarsen_bad, .encroaches = R->P->lazy ? NULL : view_encroaches,
         .area_bound = view_area_bound,
         .vtype = R->vtype, .vattr = R->r->vattr, .nattr = R->r->in->nattributes,
     };
