@@ -310,10 +310,9 @@ static double area_bound_at(const struct refine *R, int reg)
 /* Is the triangle a, b, c of region reg above its area bound (global,
  * regional or per previous triangle), or does the user's test (-u) say it
  * is too big? */
-static int too_big_pts(const struct refine *R, const double *a, const double *b,
-                       const double *c, int reg)
+static int too_big_area(const struct refine *R, const double *a, const double *b,
+                        const double *c, int reg, double area2)
 {
-    double area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     double bound = area_bound_at(R, reg);
     if (bound > 0 && 0.5 * area2 > bound)
         return 1;
@@ -329,11 +328,40 @@ static int too_big_pts(const struct refine *R, const double *a, const double *b,
     return 0;
 }
 
+/* Twice the signed area of a, b, c: badness_pts has it already, and hands
+ * it on instead of computing it again (the same expression, the same
+ * rounding). */
+static inline double area2_pts(const double *a, const double *b, const double *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+static int too_big_pts(const struct refine *R, const double *a, const double *b,
+                       const double *c, int reg)
+{
+    return too_big_area(R, a, b, c, reg, area2_pts(a, b, c));
+}
+
 static int too_big(const struct refine *R, int t)
 {
     const struct mesh *m = R->m;
     return too_big_pts(R, mesh_point(m, m->tv[3 * t]), mesh_point(m, m->tv[3 * t + 1]),
                        mesh_point(m, m->tv[3 * t + 2]), m->treg[t]);
+}
+
+/* frexp(x, e) for a positive normal x, from its bits (libm's call was a
+ * tenth of badness_pts); anything else goes to frexp. */
+static inline double frexp_fast(double x, int *e)
+{
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    unsigned be = (unsigned)(u >> 52) & 0x7ff;
+    if (be == 0 || be == 0x7ff || (u >> 63))
+        return frexp(x, e);
+    *e = (int)be - 1022;
+    u = (u & ~((uint64_t)0x7ff << 52)) | ((uint64_t)1022 << 52);
+    memcpy(&x, &u, sizeof x);
+    return x;
 }
 
 
@@ -349,7 +377,7 @@ static int badness_pts(const struct refine *R, const double *a, const double *b,
 {
     double l0 = geom_dist2(b, c), l1 = geom_dist2(c, a), l2 = geom_dist2(a, b);
     double lmin = l0 < l1 ? (l0 < l2 ? l0 : l2) : (l1 < l2 ? l1 : l2);
-    double area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    double area2 = area2_pts(a, b, c);
     if (angle)
         *angle = -1;
     if (R->P->sin2_theta > 0) {
@@ -360,14 +388,14 @@ static int badness_pts(const struct refine *R, const double *a, const double *b,
             /* lmin = m 2^e, m in [0.5, 1): a quarter octave of the length
              * is half a step of e */
             int e;
-            double mant = frexp(lmin, &e);
+            double mant = frexp_fast(lmin, &e);
             int len = clamp(2 * e + (mant >= 0.70710678118654752) + NLENGTH / 2, NLENGTH);
             if (angle)
                 *angle = clamp((int)(f * NPROGRESS), NPROGRESS);
             return 1 + len * NANGLE + clamp((int)(f * NANGLE), NANGLE);
         }
     }
-    return too_big_pts(R, a, b, c, reg) ? 1 + NBUCKETS : 0;
+    return too_big_area(R, a, b, c, reg, area2) ? 1 + NBUCKETS : 0;
 }
 
 static int badness(const struct refine *R, int t, int *angle)
@@ -408,12 +436,11 @@ static int push_enc(struct refine *R, int a, int b, int forced)
     return 0;
 }
 
-/* Queue the subsegment at slot sl if a domain apex next to it encroaches. */
-static int check_subsegment(struct refine *R, int sl)
+/* Queue the subsegment at slot sl if a domain apex next to it encroaches
+ * (the caller has seen that sl is a segment edge). */
+static int check_segment_edge(struct refine *R, int sl)
 {
     struct mesh *m = R->m;
-    if (m->tseg[sl] == MESH_NONE)
-        return 0;
     int t = slot_tri(sl), i = slot_corner(sl);
     int a = m->tv[3 * t + mesh_next(i)], b = m->tv[3 * t + mesh_prev(i)];
     const double *pa = mesh_point(m, a), *pb = mesh_point(m, b);
@@ -433,6 +460,14 @@ static int check_subsegment(struct refine *R, int sl)
         }
     }
     return 0;
+}
+
+/* Queue the subsegment at slot sl, if it is one, when a domain apex next to
+ * it encroaches.  Inline: most edges are none, and the call alone cost as
+ * much as the test (4% of a cloud's -q30). */
+static inline int check_subsegment(struct refine *R, int sl)
+{
+    return R->m->tseg[sl] == MESH_NONE ? 0 : check_segment_edge(R, sl);
 }
 
 /* After an insertion: queue the new bad triangles and encroached
