@@ -462,6 +462,49 @@ static struct tri_key sorted_triple(int a, int b, int c, int index)
     return (struct tri_key){{a, b, c}, index};
 }
 
+/* The corners, then the index: a total order, so that any sort gives the
+ * order a stable sort by corners gives. */
+static int tri_key_index_cmp(const void *pa, const void *pb)
+{
+    int c = tri_key_cmp(pa, pb);
+    if (c)
+        return c;
+    const struct tri_key *a = pa, *b = pb;
+    return (a->index > b->index) - (a->index < b->index);
+}
+
+/* Sort keys[0..n-1] (in index order, smallest corner below nv) by corners,
+ * equal ones by index, into out; start[a]..start[a+1]-1 are then the keys
+ * whose smallest corner is a.  A counting sort by the smallest corner,
+ * then each short run by the other two (qsort of the 6.6e4 triangles of a
+ * -r run was 5% of it, bsearch 1%). */
+static void sort_tri_keys(const struct tri_key *keys, int n, int nv, struct tri_key *out,
+                         int *start)
+{
+    memset(start, 0, ((size_t)nv + 2) * sizeof *start);
+    for (int k = 0; k < n; k++)
+        start[keys[k].v[0] + 2]++;
+    for (int a = 0; a < nv; a++)
+        start[a + 2] += start[a + 1];
+    for (int k = 0; k < n; k++) /* stable: index order within a run */
+        out[start[keys[k].v[0] + 1]++] = keys[k];
+    for (int a = 0; a < nv; a++) {
+        struct tri_key *run = out + start[a];
+        int len = start[a + 1] - start[a];
+        if (len > 16) {
+            qsort(run, (size_t)len, sizeof *run, tri_key_index_cmp);
+            continue;
+        }
+        for (int i = 1; i < len; i++) { /* insertion: stable */
+            struct tri_key x = run[i];
+            int j = i;
+            for (; j > 0 && tri_key_cmp(&run[j - 1], &x) > 0; j--)
+                run[j] = run[j - 1];
+            run[j] = x;
+        }
+    }
+}
+
 /* -r: with every edge of the previous mesh recovered, each of its triangles
  * is a triangle of the CDT; keep exactly those (region = triangle + 1, so its
  * attributes follow) and carve the rest. */
@@ -471,25 +514,31 @@ static enum gdr_status keep_previous_triangles(struct run *r, const int *vmap,
     const struct gdr_input *in = r->in;
     struct mesh *m = &r->mesh;
     int nt = in->ntriangles;
+    int nv = m->nverts;
+    struct tri_key *unsorted = gdr_malloc_array((size_t)nt + 1, sizeof *unsorted);
     struct tri_key *keys = gdr_malloc_array((size_t)nt + 1, sizeof *keys);
-    if (!keys)
+    int *start = gdr_malloc_array((size_t)nv + 2, sizeof *start);
+    if (!unsorted || !keys || !start) {
+        gdr_free(unsorted), gdr_free(keys), gdr_free(start);
         return run_fail(err, GDR_ERR_NOMEM, "out of memory");
+    }
     for (int k = 0; k < nt; k++) {
         const int *tri = in->triangles + (size_t)in->corners * k;
         int a = vmap[tri[0]], b = vmap[tri[1]], c = vmap[tri[2]];
         if (pred_orient2d(mesh_point(m, a), mesh_point(m, b), mesh_point(m, c)) <= 0) {
-            gdr_free(keys);
+            gdr_free(unsorted), gdr_free(keys), gdr_free(start);
             return run_fail(err, GDR_ERR_INPUT,
                             "triangle %d is clockwise or degenerate", k + in->first_index);
         }
-        keys[k] = sorted_triple(a, b, c, k);
+        unsorted[k] = sorted_triple(a, b, c, k);
     }
-    qsort(keys, (size_t)nt, sizeof *keys, tri_key_cmp);
+    sort_tri_keys(unsorted, nt, nv, keys, start);
+    gdr_free(unsorted);
     for (int k = 1; k < nt; k++)
         if (tri_key_cmp(&keys[k], &keys[k - 1]) == 0) {
             int i = keys[k].index < keys[k - 1].index ? keys[k].index : keys[k - 1].index;
             int j = keys[k].index ^ keys[k - 1].index ^ i;
-            gdr_free(keys);
+            gdr_free(keys), gdr_free(start);
             return run_fail(err, GDR_ERR_INPUT, "triangle %d repeats triangle %d",
                             j + in->first_index, i + in->first_index);
         }
@@ -501,13 +550,15 @@ static enum gdr_status keep_previous_triangles(struct run *r, const int *vmap,
         if (mesh_is_ghost(m, t))
             continue;
         struct tri_key q = sorted_triple(m->tv[3 * t], m->tv[3 * t + 1], m->tv[3 * t + 2], 0);
-        struct tri_key *hit = bsearch(&q, keys, (size_t)nt, sizeof *keys, tri_key_cmp);
-        if (hit) {
-            m->treg[t] = hit->index + 1;
-            kept++;
-        }
+        /* the keys are unique now: a scan of q's run finds the one */
+        for (int k = start[q.v[0]]; k < start[q.v[0] + 1]; k++)
+            if (keys[k].v[1] == q.v[1] && keys[k].v[2] == q.v[2]) {
+                m->treg[t] = keys[k].index + 1;
+                kept++;
+                break;
+            }
     }
-    gdr_free(keys);
+    gdr_free(keys), gdr_free(start);
     if (kept != nt)
         return run_fail(err, GDR_ERR_INPUT,
                         "the triangles of the previous mesh overlap or do not form a "
