@@ -11,6 +11,18 @@
 #include "predicates.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* 2^e for -1000 < e < 1000, from its bits: ldexp's value, without the libm
+ * call (export scales every Steiner vertex back by one call here). */
+static double pow2(int e)
+{
+    uint64_t u = (uint64_t)(e + 1023) << 52;
+    double d;
+    memcpy(&d, &u, sizeof d);
+    return d;
+}
 
 long scale_points(const double *xy, long n, double *out, int *exponent)
 {
@@ -29,7 +41,7 @@ long scale_points(const double *xy, long n, double *out, int *exponent)
      * same correctly rounded operation as ldexp, and four libm calls per
      * point cheaper (Delaunay of 10^6 points: 6% of the instructions). */
     int mul = e > -1000 && e < 1000;
-    double down = mul ? ldexp(1.0, -e) : 0, up = mul ? ldexp(1.0, e) : 0;
+    double down = mul ? pow2(-e) : 0, up = mul ? pow2(e) : 0;
     for (long i = 0; i < 2 * n; i++) {
         double v = mul ? xy[i] * down : ldexp(xy[i], -e);
         if (!pred_coordinate_safe(v) || (mul ? v * up : ldexp(v, e)) != xy[i])
@@ -42,7 +54,7 @@ long scale_points(const double *xy, long n, double *out, int *exponent)
 void scale_back(const double *in, long n, int exponent, double *out)
 {
     int mul = exponent > -1000 && exponent < 1000;
-    double up = mul ? ldexp(1.0, exponent) : 0;
+    double up = mul ? pow2(exponent) : 0;
     for (long i = 0; i < n; i++)
         out[i] = mul ? in[i] * up : ldexp(in[i], exponent);
 }
