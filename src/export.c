@@ -157,20 +157,30 @@ static int export_start(struct export *x, const struct run *r)
  * the domain's boundary. */
 static void number_triangles(struct export *x)
 {
+    /* in locals: a store through the char array flags may alias anything,
+     * so the compiler reloaded every field and array after each one */
     const struct mesh *m = x->m;
-    for (int t = 0; t < m->ntris; t++) {
-        x->tri_id[t] = mesh_in_domain(m, t) ? x->ntri++ : -1;
-        if (x->tri_id[t] < 0)
+    const int *tv = m->tv, *tn = m->tn, *treg = m->treg, *num = x->num;
+    int *tri_id = x->tri_id, ntri = x->ntri, ntris = m->ntris;
+    char *flags = x->flags;
+#define IN_DOMAIN(t) (tv[3 * (t)] != MESH_DEAD && tv[3 * (t) + 2] != MESH_INFINITE && \
+                      (!treg || treg[t] != MESH_OUTSIDE)) /* mesh_in_domain */
+    for (int t = 0; t < ntris; t++) {
+        tri_id[t] = IN_DOMAIN(t) ? ntri++ : -1;
+        if (tri_id[t] < 0)
             continue;
+        int v[3] = {num[tv[3 * t]], num[tv[3 * t + 1]], num[tv[3 * t + 2]]};
         for (int i = 0; i < 3; i++) {
-            x->flags[x->num[m->tv[3 * t + i]]] |= 1;
-            int nt = slot_tri(m->tn[3 * t + i]);
-            if (!mesh_in_domain(m, nt)) {
-                x->flags[x->num[m->tv[3 * t + mesh_next(i)]]] |= 2;
-                x->flags[x->num[m->tv[3 * t + mesh_prev(i)]]] |= 2;
+            flags[v[i]] |= 1;
+            int nt = slot_tri(tn[3 * t + i]);
+            if (!IN_DOMAIN(nt)) {
+                flags[v[mesh_next(i)]] |= 2;
+                flags[v[mesh_prev(i)]] |= 2;
             }
         }
     }
+#undef IN_DOMAIN
+    x->ntri = ntri;
 }
 
 /* Coordinates, attributes and input markers in output numbering. */
