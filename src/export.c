@@ -155,6 +155,17 @@ static int export_start(struct export *x, const struct run *r)
 
 /* Number the domain's triangles; flag the vertices they use, and those on
  * the domain's boundary. */
+/* The triangles are visited in slot order, and their corners and
+ * neighbours lie anywhere in memory: at 10^6 input points the loops below
+ * missed the cache on most of them (a quarter of the run's misses).  So
+ * they ask for the memory some iterations ahead; a hint only. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PREFETCH(p) __builtin_prefetch(p)
+#else
+#define PREFETCH(p) ((void)(p))
+#endif
+enum { AHEAD = 16 };
+
 static void number_triangles(struct export *x)
 {
     /* in locals: a store through the char array flags may alias anything,
@@ -166,6 +177,21 @@ static void number_triangles(struct export *x)
 #define IN_DOMAIN(t) (tv[3 * (t)] != MESH_DEAD && tv[3 * (t) + 2] != MESH_INFINITE && \
                       (!treg || treg[t] != MESH_OUTSIDE)) /* mesh_in_domain */
     for (int t = 0; t < ntris; t++) {
+        if (t + 2 * AHEAD < ntris)
+            for (int i = 0; i < 3; i++) {
+                int f = 3 * (t + 2 * AHEAD) + i;
+                if (tv[f] >= 0)
+                    PREFETCH(num + tv[f]);
+                PREFETCH(tv + 3 * slot_tri(tn[f]));
+                if (treg)
+                    PREFETCH(treg + slot_tri(tn[f]));
+            }
+        if (t + AHEAD < ntris)
+            for (int i = 0; i < 3; i++) {
+                int f = 3 * (t + AHEAD) + i;
+                if (tv[f] >= 0)
+                    PREFETCH(flags + num[tv[f]]);
+            }
         tri_id[t] = IN_DOMAIN(t) ? ntri++ : -1;
         if (tri_id[t] < 0)
             continue;
@@ -355,6 +381,13 @@ static int export_triangles(struct export *x, struct gdr_mesh *out)
     }
     int nedges = 0;
     for (int t = 0; t < m->ntris; t++) {
+        if (t + AHEAD < m->ntris && !mesh_is_dead(m, t + AHEAD))
+            for (int i = 0; i < 3; i++) {
+                int f = 3 * (t + AHEAD) + i;
+                if (m->tv[f] >= 0)
+                    PREFETCH(x->num + m->tv[f]);
+                PREFETCH(x->tri_id + slot_tri(m->tn[f]));
+            }
         int k = x->tri_id[t];
         if (k < 0)
             continue;
