@@ -1041,6 +1041,15 @@ static long unmet_bounds(struct refine *R)
     long n = 0;
     int first = -1;
     for (int t = 0; t < m->ntris; t++) {
+#if defined(__GNUC__) || defined(__clang__)
+        /* the corners of the triangles in slot order lie anywhere: ask for
+         * them ahead (a hint; at 10^6 points this sweep missed the cache on
+         * nearly every corner) */
+        if (t + 16 < m->ntris && !mesh_is_dead(m, t + 16))
+            for (int i = 0; i < 3; i++)
+                if (m->tv[3 * (t + 16) + i] >= 0)
+                    __builtin_prefetch(mesh_point(m, m->tv[3 * (t + 16) + i]));
+#endif
         if (!mesh_in_domain(m, t))
             continue;
         int bad = badness(R, t, NULL);
