@@ -426,19 +426,28 @@ static int find_wedge(struct cdt *c, int a, int b, const double line[4], int *cr
     *cross = *along = *along_v = MESH_NONE;
     if (t == MESH_NONE)
         return CDT_FAILED;
+    /* a piece that is the whole segment (every edge of -r's mesh): its line
+     * test is the orientation test against a-b, the same call */
+    int whole = memcmp(line, pa, 2 * sizeof *pa) == 0 && memcmp(line + 2, pb, 2 * sizeof *pb) == 0;
     for (int start = t, guard = 0; guard <= m->ntris; guard++) {
         const int *tv = m->tv + 3 * t;
         int u = tv[mesh_next(corner)], w = tv[mesh_prev(corner)];
         if (u != MESH_INFINITE && w != MESH_INFINITE) {
+            /* each orientation only when the tests before it did not
+             * decide (-r recovers every edge, most of them edges already) */
             const double *pu = mesh_point(m, u), *pw = mesh_point(m, w);
-            double ou = pred_orient2d(pa, pb, pu), ow = pred_orient2d(pa, pb, pw);
-            if (u == b || ((ou == 0 || on_segment_line(line, pu)) && same_direction(pa, pb, pu)) ||
+            double ou = u == b ? 0 : pred_orient2d(pa, pb, pu), ow = 0;
+            if (u == b ||
+                ((ou == 0 || (!whole && on_segment_line(line, pu))) && same_direction(pa, pb, pu)) ||
                 (near_segment(pa, pb, pu, ou) && ahead_on_line(line, pa, pu))) {
                 *along = 3 * t + mesh_prev(corner); /* edge a-u */
                 *along_v = u;
                 return CDT_OK;
             }
-            if (w == b || ((ow == 0 || on_segment_line(line, pw)) && same_direction(pa, pb, pw)) ||
+            if (w != b)
+                ow = pred_orient2d(pa, pb, pw);
+            if (w == b ||
+                ((ow == 0 || (!whole && on_segment_line(line, pw))) && same_direction(pa, pb, pw)) ||
                 (near_segment(pa, pb, pw, ow) && ahead_on_line(line, pa, pw))) {
                 *along = 3 * t + mesh_next(corner); /* edge w-a */
                 *along_v = w;
