@@ -171,42 +171,36 @@ static void number_triangles(struct export *x)
     /* in locals: a store through the char array flags may alias anything,
      * so the compiler reloaded every field and array after each one */
     const struct mesh *m = x->m;
-    const int *tv = m->tv, *tn = m->tn, *treg = m->treg, *num = x->num;
+    const int *tv = m->tv, *tn = m->tn, *num = x->num;
     int *tri_id = x->tri_id, ntri = x->ntri, ntris = m->ntris;
     char *flags = x->flags;
-#define IN_DOMAIN(t) (tv[3 * (t)] != MESH_DEAD && tv[3 * (t) + 2] != MESH_INFINITE && \
-                      (!treg || treg[t] != MESH_OUTSIDE)) /* mesh_in_domain */
+    /* first the numbers, in one sequential pass; then a triangle's
+     * neighbours are judged by their number, one random read each instead
+     * of two (corners and region) */
+    for (int t = 0; t < ntris; t++)
+        tri_id[t] = mesh_in_domain(m, t) ? ntri++ : -1;
+    x->ntri = ntri;
     for (int t = 0; t < ntris; t++) {
-        if (t + 2 * AHEAD < ntris)
-            for (int i = 0; i < 3; i++) {
-                int f = 3 * (t + 2 * AHEAD) + i;
-                if (tv[f] >= 0)
-                    PREFETCH(num + tv[f]);
-                PREFETCH(tv + 3 * slot_tri(tn[f]));
-                if (treg)
-                    PREFETCH(treg + slot_tri(tn[f]));
-            }
-        if (t + AHEAD < ntris)
+        if (t + 2 * AHEAD < ntris && tri_id[t + 2 * AHEAD] >= 0)
+            for (int i = 0; i < 3; i++)
+                PREFETCH(num + tv[3 * (t + 2 * AHEAD) + i]);
+        if (t + AHEAD < ntris && tri_id[t + AHEAD] >= 0)
             for (int i = 0; i < 3; i++) {
                 int f = 3 * (t + AHEAD) + i;
-                if (tv[f] >= 0)
-                    PREFETCH(flags + num[tv[f]]);
+                PREFETCH(flags + num[tv[f]]);
+                PREFETCH(tri_id + slot_tri(tn[f]));
             }
-        tri_id[t] = IN_DOMAIN(t) ? ntri++ : -1;
         if (tri_id[t] < 0)
             continue;
         int v[3] = {num[tv[3 * t]], num[tv[3 * t + 1]], num[tv[3 * t + 2]]};
         for (int i = 0; i < 3; i++) {
             flags[v[i]] |= 1;
-            int nt = slot_tri(tn[3 * t + i]);
-            if (!IN_DOMAIN(nt)) {
+            if (tri_id[slot_tri(tn[3 * t + i])] < 0) {
                 flags[v[mesh_next(i)]] |= 2;
                 flags[v[mesh_prev(i)]] |= 2;
             }
         }
     }
-#undef IN_DOMAIN
-    x->ntri = ntri;
 }
 
 /* Coordinates, attributes and input markers in output numbering. */
@@ -381,11 +375,10 @@ static int export_triangles(struct export *x, struct gdr_mesh *out)
     }
     int nedges = 0;
     for (int t = 0; t < m->ntris; t++) {
-        if (t + AHEAD < m->ntris && !mesh_is_dead(m, t + AHEAD))
+        if (t + AHEAD < m->ntris && x->tri_id[t + AHEAD] >= 0)
             for (int i = 0; i < 3; i++) {
                 int f = 3 * (t + AHEAD) + i;
-                if (m->tv[f] >= 0)
-                    PREFETCH(x->num + m->tv[f]);
+                PREFETCH(x->num + m->tv[f]);
                 PREFETCH(x->tri_id + slot_tri(m->tn[f]));
             }
         int k = x->tri_id[t];
