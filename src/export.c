@@ -98,6 +98,7 @@ struct export {
     int nseg, hull;      /* input segments written; -c's hull is one more */
     int order2;          /* -o2 */
     int ntri;            /* triangles of the domain */
+    int nedges;          /* their edges (counted by number_triangles) */
     int *tri_id;         /* internal triangle -> output triangle, -1 outside */
     int *num;            /* internal vertex -> output vertex */
     char *flags;         /* 1 used, 2 boundary */
@@ -172,7 +173,7 @@ static void number_triangles(struct export *x)
      * so the compiler reloaded every field and array after each one */
     const struct mesh *m = x->m;
     const int *tv = m->tv, *tn = m->tn, *num = x->num;
-    int *tri_id = x->tri_id, ntri = x->ntri, ntris = m->ntris;
+    int *tri_id = x->tri_id, ntri = x->ntri, ntris = m->ntris, nedges = 0;
     char *flags = x->flags;
     /* first the numbers, in one sequential pass; then a triangle's
      * neighbours are judged by their number, one random read each instead
@@ -195,12 +196,18 @@ static void number_triangles(struct export *x)
         int v[3] = {num[tv[3 * t]], num[tv[3 * t + 1]], num[tv[3 * t + 2]]};
         for (int i = 0; i < 3; i++) {
             flags[v[i]] |= 1;
-            if (tri_id[slot_tri(tn[3 * t + i])] < 0) {
+            int nt = slot_tri(tn[3 * t + i]);
+            if (tri_id[nt] < 0) {
                 flags[v[mesh_next(i)]] |= 2;
                 flags[v[mesh_prev(i)]] |= 2;
             }
+            /* an edge is counted from its lower-numbered triangle, or its
+             * only one (export_edges lists them so) */
+            if (tri_id[nt] < 0 || t < nt)
+                nedges++;
         }
     }
+    x->nedges = nedges;
 }
 
 /* Coordinates, attributes and input markers in output numbering. */
@@ -348,8 +355,8 @@ static int export_vertices(struct export *x, struct gdr_mesh *out)
     return 0;
 }
 
-/* Triangles, neighbours (-n), triangle attributes (-r's, -A's); counts the
- * edges into out->nedges.  0, or -1 when out of memory. */
+/* Triangles, neighbours (-n), triangle attributes (-r's, -A's); the count
+ * of edges into out->nedges.  0, or -1 when out of memory. */
 static int export_triangles(struct export *x, struct gdr_mesh *out)
 {
     const struct mesh *m = x->m;
@@ -373,24 +380,21 @@ static int export_triangles(struct export *x, struct gdr_mesh *out)
                   gdr_malloc_array((size_t)ntri, (size_t)(nta + regional) * sizeof(double))))
             return -1;
     }
-    int nedges = 0;
     for (int t = 0; t < m->ntris; t++) {
         if (t + AHEAD < m->ntris && x->tri_id[t + AHEAD] >= 0)
             for (int i = 0; i < 3; i++) {
                 int f = 3 * (t + AHEAD) + i;
                 PREFETCH(x->num + m->tv[f]);
-                PREFETCH(x->tri_id + slot_tri(m->tn[f]));
+                if (out->neighbors)
+                    PREFETCH(x->tri_id + slot_tri(m->tn[f]));
             }
         int k = x->tri_id[t];
         if (k < 0)
             continue;
         for (int i = 0; i < 3; i++) {
             out->triangles[(size_t)out->corners * k + i] = x->num[m->tv[3 * t + i]];
-            int nt = slot_tri(m->tn[3 * t + i]);
             if (out->neighbors)
-                out->neighbors[3 * (size_t)k + i] = x->tri_id[nt];
-            if (x->tri_id[nt] < 0 || t < nt)
-                nedges++;
+                out->neighbors[3 * (size_t)k + i] = x->tri_id[slot_tri(m->tn[3 * t + i])];
         }
         double *ta = out->triangle_attributes ? out->triangle_attributes +
                                                     (size_t)k * (nta + regional) : NULL;
@@ -401,7 +405,7 @@ static int export_triangles(struct export *x, struct gdr_mesh *out)
             ta[nta] = reg > 0 ? in->regions[4 * (size_t)(reg - 1) + 2] : 0.0;
         }
     }
-    out->nedges = nedges;
+    out->nedges = x->nedges;
     return 0;
 }
 
