@@ -154,8 +154,6 @@ static int export_start(struct export *x, const struct run *r)
     return 0;
 }
 
-/* Number the domain's triangles; flag the vertices they use, and those on
- * the domain's boundary. */
 /* The triangles are visited in slot order, and their corners and
  * neighbours lie anywhere in memory: at 10^6 input points the loops below
  * missed the cache on most of them (a quarter of the run's misses).  So
@@ -167,6 +165,8 @@ static int export_start(struct export *x, const struct run *r)
 #endif
 enum { AHEAD = 16 };
 
+/* Number the domain's triangles; flag the vertices they use, and those on
+ * the domain's boundary; count the edges. */
 static void number_triangles(struct export *x)
 {
     /* in locals: a store through the char array flags may alias anything,
