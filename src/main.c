@@ -476,6 +476,19 @@ static void print_long_options(FILE *f)
 /* Apply the long option a (a row of long_options) to the options and the
  * outputs wanted: 0, -1 when the program is done (--version), or the exit
  * status of a usage error after printing it. */
+/* A value that must be `first` or `second`: *is_second says which; 0, or
+ * GDR_ERR_USAGE after saying what --name takes. */
+static int one_of(const char *name, const char *value, const char *first, const char *second,
+                  int *is_second)
+{
+    if (strcmp(value, first) != 0 && strcmp(value, second) != 0) {
+        fprintf(stderr, "gdr: --%s takes %s or %s, not '%s'\n", name, first, second, value);
+        return GDR_ERR_USAGE;
+    }
+    *is_second = strcmp(value, second) == 0;
+    return 0;
+}
+
 static int long_option_apply(const char *a, struct gdr_options *opts, struct wanted *w)
 {
     const struct long_option *lo = NULL;
@@ -515,11 +528,8 @@ static int long_option_apply(const char *a, struct gdr_options *opts, struct wan
         opts->region = strcmp(value, "circle") == 0 ? GDR_REGION_CIRCLE : GDR_REGION_EXTENDED;
         break;
     case LO_COARSEN:
-        if (strcmp(value, "on") != 0 && strcmp(value, "off") != 0) {
-            fprintf(stderr, "gdr: --coarsen takes on or off, not '%s'\n", value);
+        if (one_of(lo->name, value, "on", "off", &opts->no_coarsening) != 0)
             return GDR_ERR_USAGE;
-        }
-        opts->no_coarsening = strcmp(value, "off") == 0;
         break;
     case LO_VTK:
         w->vtk = GDR_VTK_XML_BINARY;
@@ -541,18 +551,12 @@ static int long_option_apply(const char *a, struct gdr_options *opts, struct wan
             return GDR_ERR_USAGE;
         break;
     case LO_COLOUR:
-        if (strcmp(value, "region") != 0 && strcmp(value, "quality") != 0) {
-            fprintf(stderr, "gdr: --colour takes quality or region, not '%s'\n", value);
+        if (one_of("colour", value, "quality", "region", &w->png_opts.colour_by_region) != 0)
             return GDR_ERR_USAGE;
-        }
-        w->png_opts.colour_by_region = strcmp(value, "region") == 0;
         break;
     case LO_ZONE_OVERLAY:
-        if (strcmp(value, "on") != 0 && strcmp(value, "off") != 0) {
-            fprintf(stderr, "gdr: --zone-overlay takes on or off, not '%s'\n", value);
+        if (one_of(lo->name, value, "on", "off", &w->zone_overlay_off) != 0)
             return GDR_ERR_USAGE;
-        }
-        w->zone_overlay_off = strcmp(value, "off") == 0;
         break;
     case LO_OUTPUT:
         w->output = value;

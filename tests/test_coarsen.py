@@ -14,11 +14,10 @@ Each case runs gdr twice, with coarsening (the default) and with
 
 import json
 import shutil
-from pathlib import Path
 
 import pytest
 
-from conftest import REPO, describe, meshcheck, run_gdr
+from conftest import REPO, _data_lines, describe, meshcheck, run_gdr
 
 EX = REPO / "examples"
 
@@ -42,16 +41,9 @@ CASES = [
 ]
 
 
-def _rows(path):
-    for line in Path(path).read_text().splitlines():
-        fields = line.split("#", 1)[0].split()
-        if fields:
-            yield fields
-
-
 def node_rows(path):
     """The vertex rows of a .node file without their numbers, as text."""
-    rows = _rows(path)
+    rows = _data_lines(path)
     n = int(next(rows)[0])
     out = [tuple(r[1:]) for r in rows]
     assert len(out) == n, path
