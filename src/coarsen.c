@@ -7,17 +7,17 @@
  * the constrained Delaunay triangulation of the link, and the rest of the
  * mesh stays as it is.  A link is star-shaped from v, so its Delaunay
  * triangulation can be built ear by ear: a convex corner whose
- * circumcircle holds no other link vertex is always there (Chew), and
- * cutting it off leaves a polygon of the same kind.  A vertex on a segment
+ * circumcircle holds no other link vertex is always there (the classical
+ * vertex-deletion argument), and cutting it off leaves a polygon of the
+ * same kind.  A vertex on a segment
  * has two half-links, one on each side of the segment, and the closing
  * edge of each is the merged subsegment.
  *
  * The pass is conservative: a removal is made only if every new triangle
  * in the domain passes refinement's own tests (angle, area, -u), no apex
  * of one encroaches upon a subsegment beside it (when the rules ask: -D),
- * and every triangle has
- * positive orientation, all decided with the exact predicates.  Stars of
- * more than STAR_MAX triangles are left alone.
+ * and every triangle has positive orientation, all decided with the exact
+ * predicates.  Stars of more than STAR_MAX triangles are left alone.
  */
 #include "coarsen.h"
 
@@ -229,8 +229,9 @@ static int fill_side(const struct mesh *m, const struct coarsen_rules *c, const 
 }
 
 /* Find what each new edge is glued to, and its segment; check the domain
- * triangles' subsegments (fill_polygon checked the triangles).  seg, a, b: the merged subsegment (seg MESH_NONE for a free
- * vertex).  0 if the fill may replace the star. */
+ * triangles' subsegments (fill_polygon checked the triangles).  seg, a, b:
+ * the merged subsegment (seg MESH_NONE for a free vertex).  0 if the fill
+ * may replace the star. */
 static int glue(const struct mesh *m, const struct coarsen_rules *c, const struct star *s,
                 struct fill *f, int seg, int a, int b)
 {
