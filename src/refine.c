@@ -50,6 +50,10 @@
  * live triangles (memory), whatever the bounds ask for.  The mesh is still
  * valid and is written; stats.stopped tells why it may miss the bound.
  *
+ * Coarsening.  When the loop ends with every bound met (no cap, no guard,
+ * nothing unmet), the Steiner points the mesh does not need are removed
+ * again (coarsen.h), judged by this file's own tests (coarsen_bad).
+ *
  * Attributes.  With input vertex attributes, every created vertex gets
  * them interpolated linearly as it is made (run.h vattr): from the ends of
  * the subsegment it splits, or barycentrically in the triangle it goes
