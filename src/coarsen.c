@@ -104,7 +104,8 @@ static int fill_polygon(const struct mesh *m, const struct coarsen_rules *c, con
             return -1;
         const int *ear = p + found;
         /* most removals fail here, so test each triangle as it is cut */
-        if (domain && c->bad(c->ctx, ear, reg))
+        if (domain && c->bad(c->ctx, mesh_point(m, ear[0]), mesh_point(m, ear[1]),
+                             mesh_point(m, ear[2]), reg))
             return -1;
         int q = f->n++;
         for (int e = 0; e < 3; e++)
@@ -138,8 +139,8 @@ static int shortest_edge_bad(const struct mesh *m, const struct coarsen_rules *c
         }
         x = y;
     }
-    int tv[3] = {p[e > 0 ? e - 1 : n - 1], p[e], -1};
-    const double *pa = mesh_point(m, tv[0]), *pb = mesh_point(m, tv[1]), *pw = NULL;
+    const double *pa = mesh_point(m, p[e > 0 ? e - 1 : n - 1]), *pb = mesh_point(m, p[e]),
+                 *pw = NULL;
     int tie = 0;
     for (int j = 1; j < n - 1; j++) {
         int at = e + j < n ? e + j : e + j - n;
@@ -149,13 +150,12 @@ static int shortest_edge_bad(const struct mesh *m, const struct coarsen_rules *c
         double ic = pw ? pred_incircle(pa, pb, pw, px) : 1;
         if (ic > 0) {
             pw = px;
-            tv[2] = p[at];
             tie = 0;
         } else if (ic == 0) {
             tie = 1;
         }
     }
-    return pw && !tie && c->bad(c->ctx, tv, reg);
+    return pw && !tie && c->bad(c->ctx, pa, pb, pw, reg);
 }
 
 /* Is the polygon p[0..n-1] of region reg, filled, sure to hold a triangle
@@ -312,7 +312,7 @@ static int try_remove(struct mesh *m, const struct coarsen_rules *c, int v, stru
             glue(m, c, s, &f, MESH_NONE, -1, -1) != 0)
             return 0;
     } else {
-        if (nseg != 2 || !c->segments || s->seg[segs[0]] != s->seg[segs[1]])
+        if (nseg != 2 || s->seg[segs[0]] != s->seg[segs[1]])
             return 0;
         int a = s->b[segs[0]], b = s->b[segs[1]];
         const double *pa = mesh_point(m, a), *pb = mesh_point(m, b), *pv = mesh_point(m, v);
@@ -373,13 +373,16 @@ long coarsen_mesh(struct mesh *m, struct coarsen_rules *c, long *on_segments)
     int created = m->nverts - c->first;
     if (created <= 0 || !m->tseg || !m->treg)
         return 0;
-    if (!m->vtri && mesh_enable_vertex_hints(m) != 0)
-        return -1;
     /* fresh hints; each removal keeps those of its link vertices */
-    for (int t = 0; t < m->ntris; t++)
-        if (!mesh_is_dead(m, t))
-            for (int i = 0; i < 3; i++)
-                mesh_set_hint(m, m->tv[3 * t + i], t);
+    if (!m->vtri) {
+        if (mesh_enable_vertex_hints(m) != 0)
+            return -1;
+    } else {
+        for (int t = 0; t < m->ntris; t++)
+            if (!mesh_is_dead(m, t))
+                for (int i = 0; i < 3; i++)
+                    mesh_set_hint(m, m->tv[3 * t + i], t);
+    }
     unsigned char *gone = gdr_calloc((size_t)created, 1);
     int *map = gdr_malloc_array((size_t)m->nverts + 1, sizeof(int));
     if (!gone || !map) {

@@ -20,11 +20,10 @@
 
 struct coarsen_rules {
     int first;              /* vertices first..nverts-1 may be removed */
-    int segments;           /* also those on segments (not with -Y) */
-    const void *ctx;        /* for the two tests */
-    /* Would the triangle of corners tv[0..2] (counter-clockwise) of region
-     * reg be bad in the finished mesh? */
-    int (*bad)(const void *ctx, const int *tv, int reg);
+    const void *ctx;        /* for the tests below */
+    /* Would triangle a, b, c (counter-clockwise) of region reg be bad in
+     * the finished mesh? */
+    int (*bad)(const void *ctx, const double *a, const double *b, const double *c, int reg);
     /* Does x encroach upon the subsegment a-b?  With it, no new apex may
      * encroach upon a subsegment beside it (NULL: no such check). */
     int (*encroaches)(const void *ctx, const double *a, const double *b, const double *x);

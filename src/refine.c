@@ -52,7 +52,7 @@
  *
  * Coarsening.  When the loop ends with every bound met (no cap, no guard,
  * nothing unmet), the Steiner points the mesh does not need are removed
- * again (coarsen.h), judged by this file's own tests (coarsen_bad).
+ * again (coarsen.h), judged by this file's own tests (view_bad).
  *
  * Attributes.  With input vertex attributes, every created vertex gets
  * them interpolated linearly as it is made (run.h vattr): from the ends of
@@ -1048,19 +1048,6 @@ static int excused(const struct refine *R, int t)
     return 0;
 }
 
-/* For coarsening (coarsen.h): would the triangle of corners tv, region
- * reg, be bad?  Refinement's own test, with no small-angle excuse: the
- * excuse is for triangles the input forces, and a removal would make them
- * where refinement had good ones (measured: smallest angles down to 0.6
- * degrees on the shorelines, tools/BENCHMARKS.md, "Coarsening"). */
-static int coarsen_bad(const void *ctx, const int *tv, int reg)
-{
-    const struct refine *R = ctx;
-    const struct mesh *m = R->m;
-    return badness_pts(R, mesh_point(m, tv[0]), mesh_point(m, tv[1]), mesh_point(m, tv[2]), reg,
-                       NULL) != 0;
-}
-
 /* After the loop, with nothing stopping it: count the triangles that miss
  * the bounds with no small input angle to excuse them, and say where the
  * first is and why (exit 8 then, not 0). */
@@ -1519,7 +1506,11 @@ static enum gdr_status refine_end(struct refine *R, int nomem, int capped, doubl
 }
 
 /* After a refinement that met every bound: remove the Steiner points the
- * mesh does not need (coarsen.h).  Only -D needs its subsegments kept
+ * mesh does not need (coarsen.h), by refinement's own test with no
+ * small-angle excuse (that excuse is for triangles the input forces; a
+ * removal would make them where refinement had good ones: smallest angles
+ * down to 0.6 degrees on the shorelines, tools/BENCHMARKS.md,
+ * "Coarsening").  Only -D needs its subsegments kept
  * unencroached (each must stay a Delaunay edge); otherwise an apex inside
  * a merged subsegment's diametral circle is harmless in a constrained
  * Delaunay mesh, and refusing it kept most removals inside the proof
@@ -1527,8 +1518,8 @@ static enum gdr_status refine_end(struct refine *R, int nomem, int capped, doubl
 static int coarsen(struct refine *R, int first)
 {
     struct coarsen_rules c = {
-        .first = first, .segments = 1, .ctx = R,
-        .bad = coarsen_bad, .encroaches = R->P->lazy ? NULL : view_encroaches,
+        .first = first, .ctx = R,
+        .bad = view_bad, .encroaches = R->P->lazy ? NULL : view_encroaches,
         .area_bound = view_area_bound,
         .vtype = R->vtype, .vattr = R->r->vattr, .nattr = R->r->in->nattributes,
     };

@@ -96,19 +96,19 @@ static void check_store(const struct mesh *m)
     CHECK_EQ_INT(bad_delaunay, 0);
 }
 
-static int accept_all(const void *ctx, const int *tv, int reg)
+static int accept_all(const void *ctx, const double *a, const double *b, const double *c,
+                      int reg)
 {
-    (void)ctx, (void)tv, (void)reg;
+    (void)ctx, (void)a, (void)b, (void)c, (void)reg;
     return 0;
 }
 
 struct area_rule { const struct mesh *m; double max2; };
-static int too_big(const void *ctx, const int *tv, int reg)
+static int too_big(const void *ctx, const double *a, const double *b, const double *c, int reg)
 {
     const struct area_rule *r = ctx;
     (void)reg;
-    return pred_orient2d(mesh_point(r->m, tv[0]), mesh_point(r->m, tv[1]),
-                         mesh_point(r->m, tv[2])) > r->max2;
+    return pred_orient2d(a, b, c) > r->max2;
 }
 
 enum { KEEP = 204, ADDED = 300 };
@@ -134,7 +134,7 @@ static void test_removing_everything_gives_the_delaunay_triangulation_of_the_res
     unsigned char vtype[KEEP + ADDED];
     for (int v = 0; v < KEEP + ADDED; v++)
         vtype[v] = v < KEEP ? 0 : (unsigned char)(1 + v % 4);
-    struct coarsen_rules c = {.first = KEEP, .segments = 1, .bad = accept_all, .vtype = vtype};
+    struct coarsen_rules c = {.first = KEEP, .bad = accept_all, .vtype = vtype};
     long on_segments = -1;
     CHECK_EQ_INT((int)coarsen_mesh(&all, &c, &on_segments), ADDED);
     CHECK_EQ_INT((int)on_segments, 0);
@@ -170,7 +170,7 @@ static void test_a_refusing_rule_is_obeyed(void)
                 max2 = a2;
         }
     struct area_rule r = {&m, max2};
-    struct coarsen_rules c = {.first = KEEP, .segments = 1, .ctx = &r, .bad = too_big};
+    struct coarsen_rules c = {.first = KEEP, .ctx = &r, .bad = too_big};
     long on_segments;
     long removed = coarsen_mesh(&m, &c, &on_segments);
     /* some points go, not all: the corners' triangles are the largest */
@@ -179,7 +179,9 @@ static void test_a_refusing_rule_is_obeyed(void)
     check_store(&m);
     int over = 0;
     for (int t = 0; t < m.ntris; t++)
-        if (!mesh_is_dead(&m, t) && !mesh_is_ghost(&m, t) && too_big(&r, m.tv + 3 * t, 0))
+        if (!mesh_is_dead(&m, t) && !mesh_is_ghost(&m, t) &&
+            too_big(&r, mesh_point(&m, m.tv[3 * t]), mesh_point(&m, m.tv[3 * t + 1]),
+                    mesh_point(&m, m.tv[3 * t + 2]), 0))
             over++;
     CHECK_EQ_INT(over, 0);
     /* the kept vertices keep their coordinates, in creation order */
